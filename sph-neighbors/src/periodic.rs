@@ -1,0 +1,144 @@
+//! Periodic domains: minimum-image separations and wrapping.
+
+use sph_kernels::math::{Real, Vector};
+
+use crate::NeighborError;
+
+/// Which axes of the domain are periodic, and the periodic box.
+///
+/// On a periodic axis a pair's separation is the minimum image: `d - L round(d / L)`. On the
+/// other axes it is the plain difference. [`Periodicity::none`] (the default) has no periodic
+/// axis and costs nothing in the hot loops beyond one predictable branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Periodicity {
+    min: Vector,
+    length: Vector,
+    inv_length: Vector,
+    periodic: [bool; 3],
+    any: bool,
+}
+
+impl Default for Periodicity {
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+impl Periodicity {
+    /// No periodic axis.
+    pub const fn none() -> Self {
+        Self {
+            min: Vector::ZERO,
+            length: Vector::ZERO,
+            inv_length: Vector::ZERO,
+            periodic: [false; 3],
+            any: false,
+        }
+    }
+
+    /// Periodic along the axes flagged in `periodic`, over `[min, max)` on those axes (the bounds
+    /// of the other axes are ignored).
+    pub fn new(min: Vector, max: Vector, periodic: [bool; 3]) -> Result<Self, NeighborError> {
+        let mut length = Vector::ZERO;
+        let mut inv_length = Vector::ZERO;
+        for axis in 0..3 {
+            if !periodic[axis] {
+                continue;
+            }
+            let (lo, hi) = (min[axis], max[axis]);
+            let l = hi - lo;
+            if !(lo.is_finite() && hi.is_finite() && l > 0.0) {
+                return Err(NeighborError::InvalidPeriod {
+                    axis,
+                    min: lo as f64,
+                    max: hi as f64,
+                });
+            }
+            length[axis] = l;
+            inv_length[axis] = 1.0 / l;
+        }
+        Ok(Self {
+            min,
+            length,
+            inv_length,
+            periodic,
+            any: periodic.iter().any(|&p| p),
+        })
+    }
+
+    /// Whether any axis is periodic.
+    #[inline(always)]
+    pub fn is_periodic(&self) -> bool {
+        self.any
+    }
+
+    /// Whether `axis` (0, 1, 2) is periodic.
+    #[inline(always)]
+    pub fn is_axis_periodic(&self, axis: usize) -> bool {
+        self.periodic[axis]
+    }
+
+    /// Flags of the periodic axes.
+    pub fn axes(&self) -> [bool; 3] {
+        self.periodic
+    }
+
+    /// Lower corner of the periodic box (meaningful on periodic axes only).
+    pub fn min(&self) -> Vector {
+        self.min
+    }
+
+    /// Period along each axis (zero on non-periodic axes).
+    pub fn length(&self) -> Vector {
+        self.length
+    }
+
+    /// Minimum-image separation `a - b`.
+    #[inline(always)]
+    pub fn separation(&self, a: Vector, b: Vector) -> Vector {
+        let d = a - b;
+        if !self.any {
+            return d;
+        }
+        self.minimum_image(d)
+    }
+
+    /// The minimum image of a separation vector.
+    #[inline(always)]
+    pub fn minimum_image(&self, d: Vector) -> Vector {
+        if !self.any {
+            return d;
+        }
+        // inv_length is zero on non-periodic axes, so the correction vanishes there.
+        d - self.length * (d * self.inv_length).round()
+    }
+
+    /// `p` moved into `[min, min + L)` along every periodic axis.
+    #[inline]
+    pub fn wrap(&self, p: Vector) -> Vector {
+        if !self.any {
+            return p;
+        }
+        let mut q = p;
+        for axis in 0..3 {
+            if self.periodic[axis] {
+                let l = self.length[axis];
+                let mut x = (p[axis] - self.min[axis]).rem_euclid(l);
+                // rem_euclid may round up to exactly l for tiny negative inputs.
+                if x >= l {
+                    x -= l;
+                }
+                q[axis] = self.min[axis] + x;
+            }
+        }
+        q
+    }
+
+    /// Smallest period, or infinity without periodic axes.
+    pub fn shortest_period(&self) -> Real {
+        (0..3)
+            .filter(|&a| self.periodic[a])
+            .map(|a| self.length[a])
+            .fold(Real::INFINITY, Real::min)
+    }
+}
