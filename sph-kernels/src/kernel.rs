@@ -15,6 +15,11 @@ const GRADIENT_EPSILON: Real = 1.0e-9;
 /// `x` is always the separation `x_i - x_j`; [`Kernel::gradient`] is the gradient of `W(x_i -
 /// x_j)` with respect to `x_i`.
 pub trait Kernel: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// Smallest ratio `support radius / particle spacing` at which the Shepard sum
+    /// `sum_j V_j W_ij` of an interior particle of a cubic lattice stays within 1% of one.
+    /// Scenes must not use the kernel with a smaller support (`sph-sim` rejects them).
+    const MIN_SUPPORT_RATIO: Real;
+
     /// Support radius `h`: the kernel and its gradient are zero for `r >= h`.
     fn support_radius(&self) -> Real;
 
@@ -80,6 +85,9 @@ impl CubicSpline {
 }
 
 impl Kernel for CubicSpline {
+    /// `h = 2 dx` (the customary `h = 4r`): Shepard sum within 0.01%.
+    const MIN_SUPPORT_RATIO: Real = 2.0;
+
     #[inline(always)]
     fn support_radius(&self) -> Real {
         self.h
@@ -136,6 +144,10 @@ impl WendlandC2 {
 }
 
 impl Kernel for WendlandC2 {
+    /// At `h = 2 dx` the Shepard sum is 1.034 (3.4% high); it drops below 1% from `h = 2.6 dx`
+    /// (1.0095), so Wendland C2 needs a wider support than the cubic spline.
+    const MIN_SUPPORT_RATIO: Real = 2.6;
+
     #[inline(always)]
     fn support_radius(&self) -> Real {
         self.h
@@ -196,6 +208,14 @@ impl KernelChoice {
 
     /// Every kernel, for tests and benchmarks that run over all of them.
     pub const ALL: [KernelChoice; 2] = [KernelChoice::CubicSpline, KernelChoice::WendlandC2];
+
+    /// [`Kernel::MIN_SUPPORT_RATIO`] of the chosen kernel.
+    pub fn min_support_ratio(self) -> Real {
+        match self {
+            KernelChoice::CubicSpline => CubicSpline::MIN_SUPPORT_RATIO,
+            KernelChoice::WendlandC2 => WendlandC2::MIN_SUPPORT_RATIO,
+        }
+    }
 
     /// The name used in scene files.
     pub fn name(self) -> &'static str {

@@ -1,0 +1,245 @@
+//! Properties every kernel must satisfy (MODEL.md section 2), checked for each kernel.
+
+use proptest::prelude::*;
+use sph_kernels::math::{Real, Vector, consts::PI, vector};
+use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
+
+/// Runs a property for every kernel at support radius `h`.
+fn for_each_kernel(h: Real, check: impl Fn(&dyn DynKernel)) {
+    for choice in KernelChoice::ALL {
+        choice.visit(h, Boxed(&check));
+    }
+}
+
+/// Object-safe view of a kernel for the tests only.
+trait DynKernel {
+    fn name(&self) -> String;
+    fn h(&self) -> Real;
+    fn w(&self, r: Real) -> Real;
+    fn w_at(&self, x: Vector) -> Real;
+    fn grad(&self, x: Vector) -> Vector;
+}
+
+impl<K: Kernel> DynKernel for K {
+    fn name(&self) -> String {
+        format!("{self:?}")
+    }
+    fn h(&self) -> Real {
+        self.support_radius()
+    }
+    fn w(&self, r: Real) -> Real {
+        self.value(r)
+    }
+    fn w_at(&self, x: Vector) -> Real {
+        self.value_at(x)
+    }
+    fn grad(&self, x: Vector) -> Vector {
+        self.gradient(x)
+    }
+}
+
+struct Boxed<'a, F: Fn(&dyn DynKernel)>(&'a F);
+
+impl<F: Fn(&dyn DynKernel)> KernelVisitor for Boxed<'_, F> {
+    type Output = ();
+    fn visit<K: Kernel>(self, kernel: K) {
+        (self.0)(&kernel)
+    }
+}
+
+/// `int_0^h 4 pi r^2 W(r) dr` by composite Simpson with `n` intervals (even). Both kernels are
+/// piecewise polynomials, so the quadrature error is far below the tolerance.
+fn radial_integral(k: &dyn DynKernel, n: usize) -> Real {
+    let h = k.h();
+    let dr = h / n as Real;
+    let f = |r: Real| 4.0 * PI * r * r * k.w(r);
+    let mut sum = f(0.0) + f(h);
+    for i in 1..n {
+        let weight = if i % 2 == 1 { 4.0 } else { 2.0 };
+        sum += weight * f(i as Real * dr);
+    }
+    sum * dr / 3.0
+}
+
+/// Midpoint-rule volume integral of W over a Cartesian grid covering the support.
+fn cartesian_integral(k: &dyn DynKernel, cells_per_h: usize) -> Real {
+    let h = k.h();
+    let d = h / cells_per_h as Real;
+    let n = cells_per_h as i64;
+    let mut sum = 0.0;
+    for i in -n..n {
+        for j in -n..n {
+            for l in -n..n {
+                let x = vector(
+                    (i as Real + 0.5) * d,
+                    (j as Real + 0.5) * d,
+                    (l as Real + 0.5) * d,
+                );
+                sum += k.w_at(x);
+            }
+        }
+    }
+    sum * d * d * d
+}
+
+fn any_vector(scale: Real) -> impl Strategy<Value = Vector> {
+    (-1.0..1.0, -1.0..1.0, -1.0..1.0)
+        .prop_map(move |(x, y, z): (f64, f64, f64)| vector(x as Real, y as Real, z as Real) * scale)
+}
+
+#[test]
+fn unit_integral_radial_quadrature() {
+    for h in [0.05, 1.0, 3.7] {
+        for_each_kernel(h, |k| {
+            let integral = radial_integral(k, 2000);
+            assert!(
+                (integral - 1.0).abs() <= 1e-4,
+                "{}: radial integral {integral}",
+                k.name()
+            );
+        });
+    }
+}
+
+#[test]
+fn unit_integral_cartesian_quadrature() {
+    // An independent check of the normalisation that does not rely on radial symmetry.
+    for_each_kernel(0.2, |k| {
+        let integral = cartesian_integral(k, 60);
+        assert!(
+            (integral - 1.0).abs() <= 1e-4,
+            "{}: Cartesian integral {integral}",
+            k.name()
+        );
+    });
+}
+
+/// `sum_j V_j W_ij` for the central particle of a cubic lattice of spacing `2r`, `h = 4r`.
+fn lattice_sum(k: &dyn DynKernel, spacing: Real, offset: Vector) -> Real {
+    let v = spacing * spacing * spacing;
+    let n = (k.h() / spacing).ceil() as i64 + 1;
+    let mut sum = 0.0;
+    for i in -n..=n {
+        for j in -n..=n {
+            for l in -n..=n {
+                let x = vector(i as Real, j as Real, l as Real) * spacing + offset;
+                sum += v * k.w_at(x);
+            }
+        }
+    }
+    sum
+}
+
+#[test]
+fn partition_of_unity_on_lattice() {
+    // At h = 4r (spacing 2r) for every kernel whose support allows it, else at the kernel's own
+    // minimum support ratio.
+    let r = 0.0125;
+    let dx = 2.0 * r;
+    for choice in KernelChoice::ALL {
+        let h = dx * choice.min_support_ratio().max(2.0);
+        choice.visit(
+            h,
+            Boxed(&|k: &dyn DynKernel| {
+                let s = lattice_sum(k, dx, Vector::ZERO);
+                assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s}", k.name());
+            }),
+        );
+    }
+    // The cubic spline meets it at the customary h = 4r itself.
+    assert_eq!(sph_kernels::CubicSpline::MIN_SUPPORT_RATIO, 2.0);
+}
+
+#[test]
+fn min_support_ratio_is_the_threshold() {
+    // Just below the declared ratio the 1% bound fails on the lattice (or the ratio is the
+    // customary 2 already): the constant is the real threshold, not an arbitrary margin.
+    let dx: Real = 1.0;
+    for choice in KernelChoice::ALL {
+        let ratio = choice.min_support_ratio();
+        if ratio <= 2.0 {
+            continue;
+        }
+        choice.visit(
+            (ratio - 0.1) * dx,
+            Boxed(&|k: &dyn DynKernel| {
+                let s = lattice_sum(k, dx, Vector::ZERO);
+                assert!((s - 1.0).abs() > 0.01, "{}: sum V W = {s}", k.name());
+            }),
+        );
+    }
+}
+
+proptest! {
+    #[test]
+    fn symmetric_and_non_negative(x in any_vector(1.2), h in 0.01..10.0f64) {
+        let h = h as Real;
+        for_each_kernel(h, |k| {
+            let x = x * h;
+            let w = k.w_at(x);
+            assert_eq!(w, k.w_at(-x), "{}", k.name());
+            assert!(w >= 0.0, "{}", k.name());
+            let (g, gm) = (k.grad(x), k.grad(-x));
+            assert!((g + gm).length() <= 1e-12 * g.length().max(1.0), "{}", k.name());
+        });
+    }
+
+    #[test]
+    fn compact_support(dir in any_vector(1.0), extra in 0.0..5.0f64, h in 0.01..10.0f64) {
+        prop_assume!(dir.length() > 1e-3);
+        let h = h as Real;
+        let x = dir.normalize() * h * (1.0 + extra as Real);
+        for_each_kernel(h, |k| {
+            assert_eq!(k.w_at(x), 0.0, "{}", k.name());
+            assert_eq!(k.grad(x), Vector::ZERO, "{}", k.name());
+        });
+    }
+
+    #[test]
+    fn gradient_matches_central_difference(x in any_vector(0.98)) {
+        let h: Real = 0.1;
+        let x = x * h;
+        // Away from the origin, where the gradient is defined.
+        prop_assume!(x.length() > 0.02 * h);
+        for_each_kernel(h, |k| {
+            let eps = 1e-6 * h;
+            let mut fd = Vector::ZERO;
+            for axis in 0..3 {
+                let mut e = Vector::ZERO;
+                e[axis] = eps;
+                fd[axis] = (k.w_at(x + e) - k.w_at(x - e)) / (2.0 * eps);
+            }
+            let g = k.grad(x);
+            let scale = k.w(0.0) / h;
+            assert!(
+                (g - fd).length() <= 1e-6 * scale,
+                "{}: grad {g} vs finite difference {fd} at {x}",
+                k.name()
+            );
+        });
+    }
+
+    #[test]
+    fn radial_monotone_decreasing(a in 0.0..1.0f64, b in 0.0..1.0f64) {
+        let h: Real = 1.0;
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        for_each_kernel(h, |k| {
+            assert!(k.w(lo as Real) >= k.w(hi as Real), "{}", k.name());
+        });
+    }
+
+    #[test]
+    fn partition_of_unity_any_lattice_offset(ox in 0.0..1.0f64, oy in 0.0..1.0f64, oz in 0.0..1.0f64) {
+        // The Shepard sum of an interior point stays near one wherever it sits in the cell.
+        let r: Real = 0.0125;
+        let dx = 2.0 * r;
+        let off = vector(ox as Real, oy as Real, oz as Real) * dx;
+        for choice in KernelChoice::ALL {
+            let h = dx * choice.min_support_ratio().max(2.0);
+            choice.visit(h, Boxed(&|k: &dyn DynKernel| {
+                let s = lattice_sum(k, dx, off);
+                assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s} at offset {off}", k.name());
+            }));
+        }
+    }
+}
