@@ -65,7 +65,12 @@ pub enum IoError {
 
     /// JSON text could not be parsed into the expected type, or a value could not be
     /// serialised.
-    #[error("{path}:{line}:{column}: at JSON path `{json_path}`: {reason}")]
+    #[error(
+        "{}{}: {}: {reason}",
+        .path.display(),
+        json_line_column(*.line, *.column),
+        json_where(.json_path)
+    )]
     Json {
         /// The file (or the origin given to [`crate::parse_json`]).
         path: PathBuf,
@@ -123,6 +128,24 @@ impl From<serde_json::error::Category> for JsonErrorCategory {
             serde_json::error::Category::Data => Self::Data,
             serde_json::error::Category::Eof => Self::Eof,
         }
+    }
+}
+
+/// `:line:column` when known.
+fn json_line_column(line: usize, column: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(":{line}:{column}")
+    }
+}
+
+/// Where in the JSON document, in words.
+fn json_where(json_path: &str) -> String {
+    if json_path == "." || json_path.is_empty() {
+        "at the top level of the JSON document".to_string()
+    } else {
+        format!("at JSON path `{json_path}`")
     }
 }
 

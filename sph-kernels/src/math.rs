@@ -75,7 +75,10 @@ impl Aabb {
 
     /// The box grown by `margin` on every side.
     pub fn expanded(&self, margin: Real) -> Aabb {
-        Aabb::new(self.min - Vector::splat(margin), self.max + Vector::splat(margin))
+        Aabb::new(
+            self.min - Vector::splat(margin),
+            self.max + Vector::splat(margin),
+        )
     }
 
     /// Smallest box holding every point; `None` for an empty slice.

@@ -54,7 +54,9 @@ pub enum NeighborError {
         radius: f64,
     },
     /// A coordinate so large that its grid cell index does not fit the hash key.
-    #[error("particle {index} lies too far from the origin for cell size {cell_size} (coordinate {coordinate})")]
+    #[error(
+        "particle {index} lies too far from the origin for cell size {cell_size} (coordinate {coordinate})"
+    )]
     CoordinateOutOfRange {
         /// Index of the particle.
         index: usize,
@@ -68,6 +70,20 @@ pub enum NeighborError {
     TooManyParticles {
         /// Number of particles.
         count: usize,
+    },
+    /// More (query, neighbour) pairs than the 32-bit CSR offsets can address.
+    #[error("{count} neighbour pairs exceed the 32-bit offset limit")]
+    TooManyPairs {
+        /// Number of pairs found.
+        count: u64,
+    },
+    /// A position slice whose length differs from the set the grid was built from.
+    #[error("expected {expected} positions (the grid's particle count), got {got}")]
+    LengthMismatch {
+        /// Number of particles the grid holds.
+        expected: usize,
+        /// Length of the slice given.
+        got: usize,
     },
     /// A permutation that is not a bijection of `0..len`.
     #[error("permutation of length {len} is not a bijection: {reason}")]

@@ -6,12 +6,22 @@ use crate::{NeighborLists, Periodicity};
 
 /// All `j != i` of `positions` within `radius` of each `i` (`|x_i - x_j| < radius`, minimum
 /// image on periodic axes), each list ascending.
-pub fn brute_force_self(positions: &[Vector], radius: Real, periodicity: &Periodicity) -> NeighborLists {
+pub fn brute_force_self(
+    positions: &[Vector],
+    radius: Real,
+    periodicity: &Periodicity,
+) -> NeighborLists {
     let r2 = radius * radius;
     let lists: Vec<Vec<u32>> = (0..positions.len())
         .map(|i| {
             (0..positions.len())
-                .filter(|&j| j != i && periodicity.separation(positions[i], positions[j]).length_squared() < r2)
+                .filter(|&j| {
+                    j != i
+                        && periodicity
+                            .separation(positions[i], positions[j])
+                            .length_squared()
+                            < r2
+                })
                 .map(|j| j as u32)
                 .collect()
         })

@@ -1,1 +1,28 @@
-//! placeholder
+//! The simulation facade: scenes, a pipeline of pluggable stages, and recording.
+//!
+//! A [`Scene`] (JSON or [`SceneBuilder`]) becomes a [`Simulation`]: particles and boundary
+//! particles in structure-of-arrays storage, boxed solvers, and a [`Pipeline`] of [`Stage`]s
+//! assembled from what the scene needs. See `ARCHITECTURE.md` for the data flow of one step.
+#![warn(missing_docs)]
+
+mod builder;
+mod error;
+pub mod recording;
+pub mod scene;
+pub mod scenes;
+mod setup;
+mod simulation;
+pub mod stages;
+mod stats;
+mod world;
+
+pub use builder::SceneBuilder;
+pub use error::{InstabilityError, SceneError, SimError};
+pub use recording::Recorder;
+pub use scene::{Material, Scene};
+pub use simulation::{Observer, Simulation};
+pub use stages::{Pipeline, Stage};
+pub use stats::{RunSummary, StepStats};
+pub use world::World;
+
+pub use sph_kernels::math::{Real, Vector};

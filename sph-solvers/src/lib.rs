@@ -1,1 +1,26 @@
-//! placeholder
+//! SPH solvers: pressure (WCSPH, DFSPH), explicit viscosity, density summation and time-step
+//! control, over structure-of-arrays fluid storage.
+//!
+//! Solvers are trait objects ([`PressureSolver`], [`ViscositySolver`]) chosen once per scene;
+//! inside them every neighbour loop reads kernel values precomputed per pair in the
+//! [`Neighborhood`], so the hot loops are monomorphic and inline.
+#![warn(missing_docs)]
+
+mod context;
+mod density;
+mod error;
+mod fluid;
+mod neighborhood;
+pub mod parallel;
+mod pressure;
+mod timestep;
+mod viscosity;
+
+pub use context::StepContext;
+pub use density::compute_density;
+pub use error::SolverError;
+pub use fluid::{FluidParticles, ScalarField};
+pub use neighborhood::{Neighborhood, PairKernel};
+pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};
+pub use timestep::TimeStepping;
+pub use viscosity::{ExplicitViscosity, PairMean, ViscosityReport, ViscositySolver, WallFriction};

@@ -1,0 +1,537 @@
+//! Scene descriptions: what to simulate, as data (JSON through serde) or through a builder.
+
+use serde::{Deserialize, Serialize};
+use sph_kernels::KernelChoice;
+use sph_kernels::math::Real;
+
+use crate::SceneError;
+
+/// A 3D vector in scene files: `[x, y, z]`.
+pub type Vec3 = [Real; 3];
+
+/// A complete scene. Every field except `name`, `particle_radius`, `materials`, `fluids` and
+/// `end_time` has a default; [`Scene::validate`] checks the values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Scene name (output folder default, logs).
+    pub name: String,
+    /// Free text: what the scene shows, where its parameters come from.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// Particle radius `r` (m); particles are sampled at spacing `2r`.
+    pub particle_radius: Real,
+    /// Smoothing kernel.
+    #[serde(default)]
+    pub kernel: KernelChoice,
+    /// Support radius over particle spacing, `h / 2r` (2 gives the customary `h = 4r`).
+    #[serde(default = "default_support_ratio")]
+    pub support_ratio: Real,
+    /// Gravity, or any body force per unit mass (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: Vec3,
+    /// Time (s) over which gravity is ramped up smoothly from zero (`(1 - cos(pi t / T)) / 2`),
+    /// so that a fluid placed at rest density settles under its weight without the pressure
+    /// wave a sudden load excites (0 = full gravity from the start).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub gravity_ramp: Real,
+    /// Periodic axes and their extent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periodic: Option<PeriodicDomain>,
+    /// Region the fluid must stay in; a particle leaving it stops the run. Defaults to the box
+    /// around all boundary particles grown by one support radius (no check without boundaries).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<BoxShape>,
+    /// Fluid materials, referenced by name from the fluid blocks.
+    pub materials: Vec<Material>,
+    /// Fluid blocks.
+    pub fluids: Vec<FluidBlock>,
+    /// Boundaries (walls, obstacles).
+    #[serde(default)]
+    pub boundaries: Vec<Boundary>,
+    /// Pressure solver.
+    #[serde(default)]
+    pub pressure: PressureConfig,
+    /// Viscosity solver (used only when a material has a non-zero viscosity).
+    #[serde(default)]
+    pub viscosity: ViscosityConfig,
+    /// Time stepping.
+    #[serde(default)]
+    pub time_step: TimeStepConfig,
+    /// Simulated time at which the run ends (s).
+    pub end_time: Real,
+    /// Frames written per simulated second.
+    #[serde(default = "default_fps")]
+    pub fps: Real,
+    /// Steps between reorderings of the particles along a Morton curve (0 = never).
+    #[serde(default = "default_reorder_interval")]
+    pub reorder_interval: u32,
+    /// Distance to boundary particles, as a fraction of the support radius, below which the
+    /// position correction of MODEL.md section 5 pushes a fluid particle back (0 switches it
+    /// off). MODEL.md writes `0.5 h`; with `h = 4r` that is exactly the rest distance of the
+    /// first fluid layer from the wall, so the rule would fire on every slightly compressed
+    /// wall particle and carry the fluid instead of the pressure. The default `0.25 h` (one
+    /// particle radius) keeps it a safety net against real penetration.
+    #[serde(default = "default_boundary_correction")]
+    pub boundary_correction: Real,
+    /// Speed (m/s) above which the run is declared unstable. Defaults to ten times the larger of
+    /// the free-fall speed over the domain and the fastest initial speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<Real>,
+}
+
+fn default_support_ratio() -> Real {
+    2.0
+}
+fn default_gravity() -> Vec3 {
+    [0.0, -9.81, 0.0]
+}
+fn is_zero(x: &Real) -> bool {
+    *x == 0.0
+}
+fn default_fps() -> Real {
+    30.0
+}
+fn default_boundary_correction() -> Real {
+    0.25
+}
+fn default_reorder_interval() -> u32 {
+    20
+}
+
+/// Periodic axes of the domain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicDomain {
+    /// Lower corner of the periodic box.
+    pub min: Vec3,
+    /// Upper corner of the periodic box.
+    pub max: Vec3,
+    /// Which axes wrap around.
+    pub axes: [bool; 3],
+}
+
+/// A fluid material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Name referenced by fluid blocks.
+    pub name: String,
+    /// Rest density `rho0` (kg/m^3).
+    pub density: Real,
+    /// Kinematic viscosity `nu` (m^2/s); `mu / rho0` for a dynamic viscosity `mu`.
+    #[serde(default)]
+    pub viscosity: Real,
+}
+
+impl Material {
+    /// Water at 20 C: `rho0 = 1000`, `nu = 1e-6`.
+    pub fn water() -> Self {
+        Self {
+            name: "water".into(),
+            density: 1000.0,
+            viscosity: 1.0e-6,
+        }
+    }
+}
+
+/// An axis-aligned box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxShape {
+    /// Lower corner.
+    pub min: Vec3,
+    /// Upper corner.
+    pub max: Vec3,
+}
+
+/// The region a fluid block fills.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "type", deny_unknown_fields)]
+pub enum FluidShape {
+    /// An axis-aligned box, filled on a lattice at spacing `2r` starting `r` inside its faces.
+    Box {
+        /// Lower corner.
+        min: Vec3,
+        /// Upper corner.
+        max: Vec3,
+    },
+    /// A ball, the lattice points (aligned with the ball's bounding box) inside it.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: Real,
+    },
+}
+
+/// A block of fluid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Material name.
+    pub material: String,
+    /// Region.
+    pub shape: FluidShape,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: Vec3,
+}
+
+/// Faces of a box, by name: `x_min`, `x_max`, `y_min`, `y_max`, `z_min`, `z_max`.
+pub const FACE_NAMES: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+
+/// A boundary object, sampled with boundary particles of spacing `2r`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "type", deny_unknown_fields)]
+pub enum Boundary {
+    /// The inside of a box is the fluid region; walls lie outside it.
+    Container {
+        /// Lower corner of the inside.
+        min: Vec3,
+        /// Upper corner of the inside.
+        max: Vec3,
+        /// Wall layers.
+        #[serde(default = "default_layers")]
+        layers: usize,
+        /// Faces left open (names from [`FACE_NAMES`]); walls across periodic axes are left
+        /// out automatically.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        open: Vec<String>,
+    },
+    /// A rectangular plane patch with layers behind it.
+    Plane {
+        /// Centre of the patch.
+        center: Vec3,
+        /// Normal pointing to the fluid side.
+        normal: Vec3,
+        /// A direction in the plane for the first extent.
+        tangent: Vec3,
+        /// Extent along `tangent` and along `normal x tangent`.
+        size: [Real; 2],
+        /// Layers.
+        #[serde(default = "default_layers")]
+        layers: usize,
+    },
+    /// A spherical obstacle.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius.
+        radius: Real,
+        /// Layers (inwards).
+        #[serde(default = "default_layers")]
+        layers: usize,
+    },
+    /// A closed cylindrical obstacle.
+    Cylinder {
+        /// Centre of the bottom cap.
+        base: Vec3,
+        /// Axis direction (normalised when sampled).
+        axis: Vec3,
+        /// Radius.
+        radius: Real,
+        /// Height along the axis.
+        height: Real,
+        /// Layers (inwards).
+        #[serde(default = "default_layers")]
+        layers: usize,
+    },
+    /// A closed triangle mesh read from an OBJ file, scaled then translated.
+    Mesh {
+        /// Path to the OBJ file (relative paths are relative to the scene file's folder).
+        path: String,
+        /// Uniform scale.
+        #[serde(default = "default_scale")]
+        scale: Real,
+        /// Translation after scaling.
+        #[serde(default)]
+        translate: Vec3,
+        /// Layers (inwards).
+        #[serde(default = "default_layers")]
+        layers: usize,
+    },
+}
+
+fn default_layers() -> usize {
+    2
+}
+fn default_scale() -> Real {
+    1.0
+}
+
+/// Pressure solver and its parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "type", deny_unknown_fields)]
+pub enum PressureConfig {
+    /// DFSPH (Bender & Koschier), the production solver.
+    Dfsph {
+        /// Average density error tolerance, fraction of `rho0`.
+        #[serde(default = "default_density_tolerance")]
+        density_tolerance: Real,
+        /// Average divergence error tolerance, fraction of `rho0 / dt`.
+        #[serde(default = "default_divergence_tolerance")]
+        divergence_tolerance: Real,
+        /// Minimum constant-density iterations.
+        #[serde(default = "default_min_density_iterations")]
+        min_density_iterations: usize,
+        /// Maximum constant-density iterations.
+        #[serde(default = "default_max_iterations")]
+        max_density_iterations: usize,
+        /// Minimum divergence-free iterations.
+        #[serde(default = "default_min_divergence_iterations")]
+        min_divergence_iterations: usize,
+        /// Maximum divergence-free iterations.
+        #[serde(default = "default_max_iterations")]
+        max_divergence_iterations: usize,
+        /// Run the divergence-free solver.
+        #[serde(default = "default_true")]
+        divergence_solve: bool,
+        /// Warm-start both solvers from the previous step.
+        #[serde(default = "default_true")]
+        warm_start: bool,
+        /// Jacobi relaxation factor in (0, 1].
+        #[serde(default = "default_relaxation")]
+        relaxation: Real,
+    },
+    /// WCSPH with the Tait equation, clamped at zero.
+    Wcsph {
+        /// Numerical speed of sound (m/s).
+        speed_of_sound: Real,
+        /// Tait exponent.
+        #[serde(default = "default_exponent")]
+        exponent: Real,
+    },
+}
+
+fn default_density_tolerance() -> Real {
+    0.0005
+}
+fn default_divergence_tolerance() -> Real {
+    0.001
+}
+fn default_min_density_iterations() -> usize {
+    2
+}
+fn default_min_divergence_iterations() -> usize {
+    1
+}
+fn default_max_iterations() -> usize {
+    100
+}
+fn default_true() -> bool {
+    true
+}
+fn default_relaxation() -> Real {
+    0.5
+}
+fn default_exponent() -> Real {
+    7.0
+}
+
+impl Default for PressureConfig {
+    fn default() -> Self {
+        PressureConfig::dfsph()
+    }
+}
+
+impl PressureConfig {
+    /// DFSPH with the default parameters.
+    pub fn dfsph() -> Self {
+        PressureConfig::Dfsph {
+            density_tolerance: default_density_tolerance(),
+            divergence_tolerance: default_divergence_tolerance(),
+            min_density_iterations: default_min_density_iterations(),
+            max_density_iterations: default_max_iterations(),
+            min_divergence_iterations: default_min_divergence_iterations(),
+            max_divergence_iterations: default_max_iterations(),
+            divergence_solve: true,
+            warm_start: true,
+            relaxation: default_relaxation(),
+        }
+    }
+
+    /// WCSPH with the given speed of sound.
+    pub fn wcsph(speed_of_sound: Real) -> Self {
+        PressureConfig::Wcsph {
+            speed_of_sound,
+            exponent: default_exponent(),
+        }
+    }
+
+    /// `"dfsph"` or `"wcsph"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PressureConfig::Dfsph { .. } => "dfsph",
+            PressureConfig::Wcsph { .. } => "wcsph",
+        }
+    }
+}
+
+/// How the fluid rubs against walls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallCondition {
+    /// No-slip.
+    #[default]
+    NoSlip,
+    /// Free slip.
+    Slip,
+}
+
+/// Pair mean of the viscosity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityMean {
+    /// Arithmetic.
+    #[default]
+    Arithmetic,
+    /// Harmonic.
+    Harmonic,
+}
+
+/// Viscosity solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViscosityConfig {
+    /// Wall condition.
+    #[serde(default)]
+    pub wall: WallCondition,
+    /// Pair mean.
+    #[serde(default)]
+    pub mean: ViscosityMean,
+    /// Viscous CFL factor `c2` of `dt <= c2 r^2 / (8 nu_max)`.
+    #[serde(default = "default_viscous_cfl")]
+    pub cfl: Real,
+}
+
+fn default_viscous_cfl() -> Real {
+    0.4
+}
+
+impl Default for ViscosityConfig {
+    fn default() -> Self {
+        Self {
+            wall: WallCondition::NoSlip,
+            mean: ViscosityMean::Arithmetic,
+            cfl: default_viscous_cfl(),
+        }
+    }
+}
+
+/// Time stepping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "mode", deny_unknown_fields)]
+pub enum TimeStepConfig {
+    /// `dt = min(cfl r / v_max, solver bounds)` within `[min, max]`.
+    Adaptive {
+        /// CFL factor `c1`.
+        #[serde(default = "default_cfl")]
+        cfl: Real,
+        /// Lower bound (s); falling below it stops the run.
+        #[serde(default = "default_dt_min")]
+        min: Real,
+        /// Upper bound (s).
+        #[serde(default = "default_dt_max")]
+        max: Real,
+    },
+    /// Constant step.
+    Fixed {
+        /// Step (s).
+        dt: Real,
+    },
+}
+
+fn default_cfl() -> Real {
+    0.6
+}
+fn default_dt_min() -> Real {
+    1.0e-7
+}
+fn default_dt_max() -> Real {
+    0.005
+}
+
+impl Default for TimeStepConfig {
+    fn default() -> Self {
+        TimeStepConfig::Adaptive {
+            cfl: default_cfl(),
+            min: default_dt_min(),
+            max: default_dt_max(),
+        }
+    }
+}
+
+impl Scene {
+    /// Parses a scene from JSON text; `origin` names the source in errors.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        sph_io::parse_json::<Scene>(text, origin).map_err(|e| json_error(origin, e))
+    }
+
+    /// Reads a scene file. Relative mesh paths are resolved against the file's folder.
+    pub fn from_file(path: &std::path::Path) -> Result<Scene, SceneError> {
+        let origin = path.display().to_string();
+        let mut scene: Scene = sph_io::read_json(path).map_err(|e| json_error(&origin, e))?;
+        if let Some(dir) = path.parent() {
+            for b in &mut scene.boundaries {
+                if let Boundary::Mesh { path: p, .. } = b {
+                    let candidate = std::path::Path::new(p.as_str());
+                    if candidate.is_relative() {
+                        *p = dir.join(candidate).display().to_string();
+                    }
+                }
+            }
+        }
+        Ok(scene)
+    }
+
+    /// The scene as pretty JSON (the fully resolved scene, runnable again as is).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a scene always serialises")
+    }
+
+    /// Particle spacing `2r`.
+    pub fn spacing(&self) -> Real {
+        2.0 * self.particle_radius
+    }
+
+    /// Support radius `h = support_ratio * 2r`.
+    pub fn support_radius(&self) -> Real {
+        self.support_ratio * self.spacing()
+    }
+
+    /// A builder starting from an empty scene with defaults.
+    pub fn builder(name: impl Into<String>) -> crate::SceneBuilder {
+        crate::SceneBuilder::new(name)
+    }
+}
+
+/// Turns an [`sph_io::IoError`] from JSON reading into a [`SceneError`] with path and reason.
+fn json_error(origin: &str, e: sph_io::IoError) -> SceneError {
+    match e {
+        sph_io::IoError::Json {
+            json_path,
+            reason,
+            line,
+            column,
+            ..
+        } => SceneError {
+            origin: if line > 0 {
+                format!("{origin}:{line}:{column}")
+            } else {
+                origin.to_string()
+            },
+            path: if json_path.is_empty() {
+                ".".into()
+            } else {
+                json_path
+            },
+            reason,
+        },
+        other => SceneError {
+            origin: origin.to_string(),
+            path: ".".into(),
+            reason: other.to_string(),
+        },
+    }
+}

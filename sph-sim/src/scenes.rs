@@ -1,0 +1,124 @@
+//! Built-in scenes, runnable by name from the command line (`sph run NAME`).
+
+use sph_kernels::math::Real;
+
+use crate::SceneBuilder;
+use crate::scene::{Boundary, Material, PressureConfig, Scene, TimeStepConfig};
+
+/// Name and one-line description of every built-in scene, the default first.
+pub const BUILTIN: [(&str, &str); 4] = [
+    (
+        "dam-break",
+        "3D dam break: a 0.5 x 0.8 x 0.6 m water column collapses in a 1.6 x 1.0 x 0.6 m tank (15k particles, 2 s)",
+    ),
+    (
+        "hydrostatic",
+        "water column 0.4 m deep at rest in a 0.2 x 0.5 x 0.2 m box: checks pressure against rho0 g (H - y)",
+    ),
+    (
+        "martin-moyce",
+        "quasi-2D column collapse of Martin & Moyce (1952), a = 2.25 in, height 2a, periodic in z",
+    ),
+    (
+        "bench-dam-break",
+        "benchmark: 32^3 = 32,768 particles (r = 0.0125) in a 2.0 x 1.2 x 0.8 m tank, DFSPH, fixed dt = 2 ms",
+    ),
+];
+
+/// The default scene of `sph run`.
+pub const DEFAULT: &str = "dam-break";
+
+/// The built-in scene called `name`.
+pub fn builtin(name: &str) -> Option<Scene> {
+    Some(match name {
+        "dam-break" => dam_break(),
+        "hydrostatic" => hydrostatic(0.01, 0.4),
+        "martin-moyce" => martin_moyce(20, 6),
+        "bench-dam-break" => bench_dam_break(),
+        _ => return None,
+    })
+}
+
+fn dam_break() -> Scene {
+    SceneBuilder::new("dam-break")
+        .description("Water column collapsing in a closed tank, DFSPH with adaptive time step.")
+        .particle_radius(0.0125)
+        .material(Material::water())
+        .fluid_box("water", [0.0, 0.0, 0.0], [0.5, 0.8, 0.6])
+        .container([0.0, 0.0, 0.0], [1.6, 1.0, 0.6], 2)
+        .end_time(2.0)
+        .fps(30.0)
+        .build_unchecked()
+}
+
+/// A water column of depth `depth` at rest in a box of footprint 0.2 x 0.2 m and height
+/// `depth + 0.1` m, particle radius `r`.
+pub fn hydrostatic(r: Real, depth: Real) -> Scene {
+    SceneBuilder::new("hydrostatic")
+        .description(
+            "Hydrostatic tank (VALIDATION.md section 1): pressure should follow rho0 g (H - y) \
+             and the floor should carry the fluid's weight.",
+        )
+        .particle_radius(r)
+        .material(Material::water())
+        .fluid_box("water", [0.0, 0.0, 0.0], [0.2, depth, 0.2])
+        .container([0.0, 0.0, 0.0], [0.2, depth + 0.1, 0.2], 2)
+        .end_time(1.0)
+        .fps(20.0)
+        .build_unchecked()
+}
+
+/// Column width `a` of the Martin & Moyce (1952) experiment (2.25 in).
+pub const MARTIN_MOYCE_A: Real = 0.05715;
+
+/// Martin & Moyce (1952) column collapse, quasi-2D: a column of width `a` and height `2a`,
+/// `per_a` particles across `a`, a periodic slab `layers` particles thick in z, in a tank 15a
+/// long and 3a high. Runs to `T = t sqrt(2g/a) = 9.5`.
+pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
+    let a = MARTIN_MOYCE_A;
+    let dx = a / per_a as Real;
+    let thickness = layers as Real * dx;
+    let g: Real = 9.81;
+    let end = 9.5 / (2.0 * g / a).sqrt();
+    SceneBuilder::new("martin-moyce")
+        .description(
+            "Martin & Moyce (1952), Phil. Trans. R. Soc. A 244: collapse of a liquid column of \
+             width a = 2.25 in and height 2a. Compare the surge front Z/a against \
+             T = t sqrt(2 g / a) with shared/data/martin_moyce_1952_n2_2.csv.",
+        )
+        .particle_radius(0.5 * dx)
+        .material(Material::water())
+        .periodic([0.0, 0.0, 0.0], [0.0, 0.0, thickness], [false, false, true])
+        .fluid_box("water", [0.0, 0.0, 0.0], [a, 2.0 * a, thickness])
+        .boundary(Boundary::Container {
+            min: [0.0, 0.0, 0.0],
+            max: [15.0 * a, 3.0 * a, thickness],
+            layers: 2,
+            open: Vec::new(),
+        })
+        .end_time(end)
+        .fps(200.0)
+        .build_unchecked()
+}
+
+fn bench_dam_break() -> Scene {
+    SceneBuilder::new("bench-dam-break")
+        .description(
+            "Benchmark for side-by-side comparisons: r = 0.0125, a 0.8 m cube of 32^3 particles \
+             in the corner of a 2.0 x 1.2 x 0.8 m tank, cubic spline h = 0.05, DFSPH with 0.05% \
+             density and 0.1% divergence error, fixed dt = 0.002 s; time 200 steps after 5 \
+             warm-up steps.",
+        )
+        .particle_radius(0.0125)
+        .material(Material {
+            viscosity: 0.0,
+            ..Material::water()
+        })
+        .fluid_box("water", [0.0, 0.0, 0.0], [0.8, 0.8, 0.8])
+        .container([0.0, 0.0, 0.0], [2.0, 1.2, 0.8], 2)
+        .pressure(PressureConfig::dfsph())
+        .time_step(TimeStepConfig::Fixed { dt: 0.002 })
+        .end_time(0.41)
+        .fps(25.0)
+        .build_unchecked()
+}

@@ -1,0 +1,698 @@
+//! From a [`Scene`] to particles and solvers: validation with precise error locations, fluid
+//! and boundary sampling, solver construction.
+
+use sph_boundary::{BoundaryParticles, Cylinder, PlanePatch, TriangleMesh, Walls};
+use sph_kernels::math::{Aabb, Real, Vector};
+use sph_kernels::{Kernel, KernelVisitor};
+use sph_neighbors::{NeighborLists, Periodicity};
+use sph_solvers::{
+    Dfsph, DfsphParams, ExplicitViscosity, FluidParticles, PairMean, PressureSolver, TimeStepping,
+    ViscositySolver, WallFriction, Wcsph, WcsphParams,
+};
+
+use crate::scene::{
+    Boundary, FACE_NAMES, FluidShape, PressureConfig, Scene, TimeStepConfig, Vec3, ViscosityMean,
+    WallCondition,
+};
+use crate::{SceneError, SimError};
+
+pub(crate) fn v(a: Vec3) -> Vector {
+    Vector::new(a[0], a[1], a[2])
+}
+
+struct Check<'a> {
+    origin: &'a str,
+}
+
+impl Check<'_> {
+    fn err(&self, path: impl Into<String>, reason: impl Into<String>) -> SceneError {
+        SceneError {
+            origin: self.origin.to_string(),
+            path: path.into(),
+            reason: reason.into(),
+        }
+    }
+
+    fn positive(&self, path: &str, x: Real) -> Result<(), SceneError> {
+        if x > 0.0 && x.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(path, format!("must be a positive finite number, got {x}")))
+        }
+    }
+
+    fn non_negative(&self, path: &str, x: Real) -> Result<(), SceneError> {
+        if x >= 0.0 && x.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(
+                path,
+                format!("must be a non-negative finite number, got {x}"),
+            ))
+        }
+    }
+
+    fn finite3(&self, path: &str, a: Vec3) -> Result<(), SceneError> {
+        if a.iter().all(|c| c.is_finite()) {
+            Ok(())
+        } else {
+            Err(self.err(path, format!("must have finite components, got {a:?}")))
+        }
+    }
+
+    fn ordered(&self, path: &str, min: Vec3, max: Vec3) -> Result<(), SceneError> {
+        self.finite3(&format!("{path}.min"), min)?;
+        self.finite3(&format!("{path}.max"), max)?;
+        if (0..3).all(|k| min[k] < max[k]) {
+            Ok(())
+        } else {
+            Err(self.err(
+                format!("{path}.max"),
+                format!("must exceed min on every axis, got min {min:?}, max {max:?}"),
+            ))
+        }
+    }
+
+    fn iterations(&self, path: &str, min: usize, max: usize) -> Result<(), SceneError> {
+        if max == 0 || max < min {
+            Err(self.err(
+                path,
+                format!("must be at least 1 and at least the minimum ({min}), got {max}"),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// Checks every value of the scene that can be checked without sampling, naming the JSON path of
+/// the first offending value.
+pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
+    let c = Check { origin };
+    if scene.name.trim().is_empty() {
+        return Err(c.err("name", "must not be empty"));
+    }
+    c.positive("particle_radius", scene.particle_radius)?;
+    c.positive("support_ratio", scene.support_ratio)?;
+    let min_ratio = scene.kernel.min_support_ratio();
+    if scene.support_ratio < min_ratio {
+        return Err(c.err(
+            "support_ratio",
+            format!(
+                "kernel {} needs a support radius of at least {min_ratio} particle spacings \
+                 (its Shepard sum is off by more than 1% below), got {}",
+                scene.kernel.name(),
+                scene.support_ratio
+            ),
+        ));
+    }
+    c.finite3("gravity", scene.gravity)?;
+    c.non_negative("gravity_ramp", scene.gravity_ramp)?;
+    if let Some(p) = &scene.periodic {
+        let h = scene.support_radius();
+        for axis in 0..3 {
+            if !p.axes[axis] {
+                continue;
+            }
+            let len = p.max[axis] - p.min[axis];
+            if !(len.is_finite() && len > 0.0) {
+                return Err(c.err(
+                    format!("periodic.max[{axis}]"),
+                    format!("must exceed periodic.min[{axis}] on a periodic axis"),
+                ));
+            }
+            if len < 2.0 * h {
+                return Err(c.err(
+                    format!("periodic.max[{axis}]"),
+                    format!("periodic length {len} is shorter than twice the support radius {h}"),
+                ));
+            }
+        }
+    }
+    if let Some(d) = &scene.domain {
+        c.ordered("domain", d.min, d.max)?;
+    }
+    if scene.materials.is_empty() {
+        return Err(c.err("materials", "at least one material is needed"));
+    }
+    for (i, m) in scene.materials.iter().enumerate() {
+        let p = format!("materials[{i}]");
+        if m.name.trim().is_empty() {
+            return Err(c.err(format!("{p}.name"), "must not be empty"));
+        }
+        if scene.materials[..i].iter().any(|o| o.name == m.name) {
+            return Err(c.err(
+                format!("{p}.name"),
+                format!("duplicate material name `{}`", m.name),
+            ));
+        }
+        c.positive(&format!("{p}.density"), m.density)?;
+        c.non_negative(&format!("{p}.viscosity"), m.viscosity)?;
+    }
+    if scene.materials.len() > u16::MAX as usize {
+        return Err(c.err("materials", "too many materials"));
+    }
+    if scene.fluids.is_empty() {
+        return Err(c.err("fluids", "at least one fluid block is needed"));
+    }
+    for (i, f) in scene.fluids.iter().enumerate() {
+        let p = format!("fluids[{i}]");
+        if !scene.materials.iter().any(|m| m.name == f.material) {
+            return Err(c.err(
+                format!("{p}.material"),
+                format!("unknown material `{}`", f.material),
+            ));
+        }
+        c.finite3(&format!("{p}.velocity"), f.velocity)?;
+        match &f.shape {
+            FluidShape::Box { min, max } => c.ordered(&format!("{p}.shape"), *min, *max)?,
+            FluidShape::Sphere { center, radius } => {
+                c.finite3(&format!("{p}.shape.center"), *center)?;
+                c.positive(&format!("{p}.shape.radius"), *radius)?;
+            }
+        }
+    }
+    for (i, b) in scene.boundaries.iter().enumerate() {
+        let p = format!("boundaries[{i}]");
+        let layers = match b {
+            Boundary::Container {
+                min,
+                max,
+                layers,
+                open,
+            } => {
+                c.ordered(&p, *min, *max)?;
+                for (k, face) in open.iter().enumerate() {
+                    if !FACE_NAMES.contains(&face.as_str()) {
+                        return Err(c.err(
+                            format!("{p}.open[{k}]"),
+                            format!("unknown face `{face}`, expected one of {FACE_NAMES:?}"),
+                        ));
+                    }
+                }
+                *layers
+            }
+            Boundary::Plane {
+                center,
+                normal,
+                tangent,
+                size,
+                layers,
+            } => {
+                c.finite3(&format!("{p}.center"), *center)?;
+                c.finite3(&format!("{p}.normal"), *normal)?;
+                c.finite3(&format!("{p}.tangent"), *tangent)?;
+                c.positive(&format!("{p}.size[0]"), size[0])?;
+                c.positive(&format!("{p}.size[1]"), size[1])?;
+                *layers
+            }
+            Boundary::Sphere {
+                center,
+                radius,
+                layers,
+            } => {
+                c.finite3(&format!("{p}.center"), *center)?;
+                c.positive(&format!("{p}.radius"), *radius)?;
+                *layers
+            }
+            Boundary::Cylinder {
+                base,
+                axis,
+                radius,
+                height,
+                layers,
+            } => {
+                c.finite3(&format!("{p}.base"), *base)?;
+                c.finite3(&format!("{p}.axis"), *axis)?;
+                c.positive(&format!("{p}.radius"), *radius)?;
+                c.positive(&format!("{p}.height"), *height)?;
+                *layers
+            }
+            Boundary::Mesh {
+                path,
+                scale,
+                translate,
+                layers,
+            } => {
+                if path.trim().is_empty() {
+                    return Err(c.err(format!("{p}.path"), "must not be empty"));
+                }
+                c.positive(&format!("{p}.scale"), *scale)?;
+                c.finite3(&format!("{p}.translate"), *translate)?;
+                *layers
+            }
+        };
+        if layers == 0 {
+            return Err(c.err(format!("{p}.layers"), "must be at least 1"));
+        }
+    }
+    match &scene.pressure {
+        PressureConfig::Dfsph {
+            density_tolerance,
+            divergence_tolerance,
+            min_density_iterations,
+            max_density_iterations,
+            min_divergence_iterations,
+            max_divergence_iterations,
+            relaxation,
+            ..
+        } => {
+            if !(*relaxation > 0.0 && *relaxation <= 1.0) {
+                return Err(c.err(
+                    "pressure.relaxation",
+                    format!("must lie in (0, 1], got {relaxation}"),
+                ));
+            }
+            c.positive("pressure.density_tolerance", *density_tolerance)?;
+            c.positive("pressure.divergence_tolerance", *divergence_tolerance)?;
+            c.iterations(
+                "pressure.max_density_iterations",
+                *min_density_iterations,
+                *max_density_iterations,
+            )?;
+            c.iterations(
+                "pressure.max_divergence_iterations",
+                *min_divergence_iterations,
+                *max_divergence_iterations,
+            )?;
+        }
+        PressureConfig::Wcsph {
+            speed_of_sound,
+            exponent,
+        } => {
+            c.positive("pressure.speed_of_sound", *speed_of_sound)?;
+            c.positive("pressure.exponent", *exponent)?;
+        }
+    }
+    c.positive("viscosity.cfl", scene.viscosity.cfl)?;
+    match &scene.time_step {
+        TimeStepConfig::Adaptive { cfl, min, max } => {
+            c.positive("time_step.cfl", *cfl)?;
+            c.positive("time_step.min", *min)?;
+            c.positive("time_step.max", *max)?;
+            if min > max {
+                return Err(c.err(
+                    "time_step.min",
+                    format!("must not exceed time_step.max ({max}), got {min}"),
+                ));
+            }
+        }
+        TimeStepConfig::Fixed { dt } => c.positive("time_step.dt", *dt)?,
+    }
+    if !(0.0..=0.5).contains(&scene.boundary_correction) {
+        return Err(c.err(
+            "boundary_correction",
+            format!("must lie in [0, 0.5], got {}", scene.boundary_correction),
+        ));
+    }
+    c.positive("end_time", scene.end_time)?;
+    c.positive("fps", scene.fps)?;
+    if let Some(s) = scene.max_speed {
+        c.positive("max_speed", s)?;
+    }
+    Ok(())
+}
+
+/// Lattice points of a fluid shape at spacing `dx`, starting half a spacing inside the faces.
+fn sample_fluid(shape: &FluidShape, dx: Real) -> Vec<Vector> {
+    let (min, max) = match shape {
+        FluidShape::Box { min, max } => (v(*min), v(*max)),
+        FluidShape::Sphere { center, radius } => (
+            v(*center) - Vector::splat(*radius),
+            v(*center) + Vector::splat(*radius),
+        ),
+    };
+    let size = max - min;
+    // A tiny relative slack so that a box of exactly k spacings yields k particles.
+    let count = |len: Real| ((len / dx) * (1.0 + 1e-9)).floor().max(0.0) as usize;
+    let (nx, ny, nz) = (count(size.x), count(size.y), count(size.z));
+    let mut out = Vec::with_capacity(nx * ny * nz);
+    for i in 0..nx {
+        for j in 0..ny {
+            for k in 0..nz {
+                let p = min + (Vector::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                let inside = match shape {
+                    FluidShape::Box { .. } => true,
+                    FluidShape::Sphere { center, radius } => (p - v(*center)).length() <= *radius,
+                };
+                if inside {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The walls of a container, with open faces and periodic axes left out.
+fn container_walls(open: &[String], periodic: [bool; 3]) -> Walls {
+    let mut walls = Walls::ALL.without_periodic(periodic);
+    for face in open {
+        if let Some(k) = FACE_NAMES.iter().position(|f| f == face) {
+            walls = if k % 2 == 0 {
+                walls.without_min(k / 2)
+            } else {
+                walls.without_max(k / 2)
+            };
+        }
+    }
+    walls
+}
+
+/// Samples every boundary of the scene into one set (volumes not yet computed). Also returns
+/// the index ranges of the lattice-sampled objects (containers and planes), whose particles sit
+/// on a regular lattice of spacing `2r` and so have the exact volume `(2r)^3`.
+fn sample_boundaries(
+    scene: &Scene,
+    origin: &str,
+    periodic: [bool; 3],
+) -> Result<(BoundaryParticles, Vec<std::ops::Range<usize>>), SceneError> {
+    let dx = scene.spacing();
+    let mut all = BoundaryParticles::default();
+    let mut lattice = Vec::new();
+    for (i, b) in scene.boundaries.iter().enumerate() {
+        let path = format!("boundaries[{i}]");
+        let wrap = |e: sph_boundary::BoundaryError| SceneError {
+            origin: origin.to_string(),
+            path: path.clone(),
+            reason: e.to_string(),
+        };
+        let mut part = match b {
+            Boundary::Container {
+                min,
+                max,
+                layers,
+                open,
+            } => sph_boundary::box_container(
+                Aabb::new(v(*min), v(*max)),
+                dx,
+                *layers,
+                container_walls(open, periodic),
+            ),
+            Boundary::Plane {
+                center,
+                normal,
+                tangent,
+                size,
+                layers,
+            } => sph_boundary::plane_patch(
+                &PlanePatch {
+                    center: v(*center),
+                    normal: v(*normal),
+                    u_axis: v(*tangent),
+                    size: *size,
+                },
+                dx,
+                *layers,
+            ),
+            Boundary::Sphere {
+                center,
+                radius,
+                layers,
+            } => sph_boundary::sphere(v(*center), *radius, dx, *layers),
+            Boundary::Cylinder {
+                base,
+                axis,
+                radius,
+                height,
+                layers,
+            } => sph_boundary::cylinder(
+                &Cylinder {
+                    base: v(*base),
+                    axis: v(*axis),
+                    radius: *radius,
+                    height: *height,
+                },
+                dx,
+                *layers,
+            ),
+            Boundary::Mesh {
+                path: file,
+                scale,
+                translate,
+                layers,
+            } => TriangleMesh::read_obj(file).and_then(|mut mesh| {
+                for p in &mut mesh.vertices {
+                    *p = *p * *scale + v(*translate);
+                }
+                sph_boundary::sample_mesh(&mesh, dx, *layers)
+            }),
+        }
+        .map_err(wrap)?;
+        let start = all.len();
+        all.append(&mut part);
+        if matches!(b, Boundary::Container { .. } | Boundary::Plane { .. }) {
+            lattice.push(start..all.len());
+        }
+    }
+    Ok((all, lattice))
+}
+
+/// Everything built from a scene.
+pub(crate) struct Built {
+    pub fluid: FluidParticles,
+    pub boundary: BoundaryParticles,
+    pub periodicity: Periodicity,
+    pub domain: Option<Aabb>,
+    pub max_speed: Real,
+    pub pressure: Box<dyn PressureSolver>,
+    pub viscosity: Option<Box<dyn ViscositySolver>>,
+    pub time_stepping: TimeStepping,
+}
+
+struct VolumeVisitor<'a> {
+    boundary: &'a mut BoundaryParticles,
+    lists: &'a NeighborLists,
+    periodicity: &'a Periodicity,
+}
+
+impl KernelVisitor for VolumeVisitor<'_> {
+    type Output = ();
+    fn visit<K: Kernel>(self, kernel: K) {
+        sph_boundary::compute_volumes(self.boundary, &kernel, self.lists, self.periodicity);
+    }
+}
+
+/// Validates the scene, samples fluid and boundaries, and builds the solvers.
+pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
+    validate(scene, origin)?;
+    let c = Check { origin };
+    let dx = scene.spacing();
+    let r = scene.particle_radius;
+    let h = scene.support_radius();
+    let periodicity = match &scene.periodic {
+        Some(p) => Periodicity::new(v(p.min), v(p.max), p.axes)
+            .map_err(|e| c.err("periodic", e.to_string()))?,
+        None => Periodicity::none(),
+    };
+    let periodic_axes = periodicity.axes();
+
+    // Boundaries and their volumes.
+    let (mut boundary, lattice_ranges) = sample_boundaries(scene, origin, periodic_axes)?;
+    if !boundary.is_empty() {
+        let positions: Vec<Vector> = boundary
+            .position
+            .iter()
+            .map(|&p| periodicity.wrap(p))
+            .collect();
+        boundary.position = positions;
+        let lists = sph_neighbors::self_neighbors(&boundary.position, h, &periodicity)
+            .map_err(|e| c.err("boundaries", e.to_string()))?;
+        scene.kernel.visit(
+            h,
+            VolumeVisitor {
+                boundary: &mut boundary,
+                lists: &lists,
+                periodicity: &periodicity,
+            },
+        );
+        // Akinci's V_b = 1 / sum_k W_bk counts only boundary neighbours, so on a multi-layer
+        // lattice wall the surface layer (whose support reaches into the fluid side) gets a
+        // volume 18% too large with the cubic spline at h = 4r, and fluid resting on it is
+        // 2.6% too dense (4.7% in corners; see sph-boundary's wall-density tests). A wall that
+        // continues the fluid lattice has the exact cell volume (2r)^3, which reproduces the
+        // bulk density; curved and mesh boundaries keep Akinci's volumes.
+        let cell = dx * dx * dx;
+        for range in lattice_ranges {
+            boundary.volume[range].iter_mut().for_each(|v| *v = cell);
+        }
+    }
+
+    // Domain the fluid must stay in.
+    let domain = match &scene.domain {
+        Some(d) => Some(Aabb::new(v(d.min), v(d.max))),
+        None => Aabb::from_points(&boundary.position).map(|b| b.expanded(h)),
+    };
+
+    // Fluid.
+    let mut fluid = FluidParticles::default();
+    let mut v0_max: Real = 0.0;
+    for (i, block) in scene.fluids.iter().enumerate() {
+        let path = format!("fluids[{i}]");
+        let material_index = scene
+            .materials
+            .iter()
+            .position(|m| m.name == block.material)
+            .expect("validated");
+        let material = &scene.materials[material_index];
+        let points = sample_fluid(&block.shape, dx);
+        if points.is_empty() {
+            return Err(c
+                .err(
+                    format!("{path}.shape"),
+                    format!("the block holds no particle at spacing {dx} (it is thinner than one spacing)"),
+                )
+                .into());
+        }
+        for p in &points {
+            let outside_domain = domain.is_some_and(|d| !d.contains(*p));
+            let outside_period = (0..3).any(|a| {
+                periodicity.is_axis_periodic(a)
+                    && (p[a] < periodicity.min()[a]
+                        || p[a] >= periodicity.min()[a] + periodicity.length()[a])
+            });
+            if outside_domain || outside_period {
+                return Err(c
+                    .err(
+                        format!("{path}.shape"),
+                        format!(
+                            "the block reaches outside the domain (particle at [{}, {}, {}])",
+                            p.x, p.y, p.z
+                        ),
+                    )
+                    .into());
+            }
+        }
+        let velocity = v(block.velocity);
+        v0_max = v0_max.max(velocity.length());
+        let mass = material.density * dx * dx * dx;
+        for p in points {
+            let id = fluid.len();
+            if id >= u32::MAX as usize {
+                return Err(c.err("fluids", "more than 2^32 - 1 particles").into());
+            }
+            fluid.push(
+                id as u32,
+                material_index as u16,
+                p,
+                velocity,
+                mass,
+                material.density,
+                material.viscosity,
+            );
+        }
+    }
+
+    // Fluid overlapping walls: any fluid particle closer than r to a boundary particle.
+    if !boundary.is_empty() {
+        let lists =
+            sph_neighbors::cross_neighbors(&fluid.position, &boundary.position, r, &periodicity)
+                .map_err(|e| c.err("fluids", e.to_string()))?;
+        if let Some(i) = (0..fluid.len()).find(|&i| lists.count(i) > 0) {
+            let id = fluid.id[i] as usize;
+            let block = block_of(scene, dx, id);
+            let p = fluid.position[i];
+            return Err(c
+                .err(
+                    format!("fluids[{block}].shape"),
+                    format!(
+                        "the block overlaps a boundary (particle at [{}, {}, {}] lies within {r} of a wall particle)",
+                        p.x, p.y, p.z
+                    ),
+                )
+                .into());
+        }
+    }
+
+    // Instability bound on speed.
+    let extent = domain
+        .map(|d| d.size().length())
+        .or_else(|| Aabb::from_points(&fluid.position).map(|b| b.size().length() + h))
+        .unwrap_or(h);
+    let g = v(scene.gravity).length();
+    let max_speed = scene
+        .max_speed
+        .unwrap_or_else(|| 10.0 * (2.0 * g * extent).sqrt().max(v0_max).max(h / 1.0));
+
+    // Solvers.
+    let pressure: Box<dyn PressureSolver> = match scene.pressure {
+        PressureConfig::Dfsph {
+            density_tolerance,
+            divergence_tolerance,
+            min_density_iterations,
+            max_density_iterations,
+            min_divergence_iterations,
+            max_divergence_iterations,
+            divergence_solve,
+            warm_start,
+            relaxation,
+        } => Box::new(
+            Dfsph::new(DfsphParams {
+                density_tolerance,
+                divergence_tolerance,
+                min_density_iterations,
+                max_density_iterations,
+                min_divergence_iterations,
+                max_divergence_iterations,
+                divergence_solve,
+                warm_start,
+                relaxation,
+                ..DfsphParams::default()
+            })
+            .map_err(|e| c.err("pressure", e.to_string()))?,
+        ),
+        PressureConfig::Wcsph {
+            speed_of_sound,
+            exponent,
+        } => Box::new(
+            Wcsph::new(WcsphParams {
+                speed_of_sound,
+                exponent,
+                ..WcsphParams::default()
+            })
+            .map_err(|e| c.err("pressure", e.to_string()))?,
+        ),
+    };
+    let viscous = scene.materials.iter().any(|m| m.viscosity > 0.0);
+    let viscosity: Option<Box<dyn ViscositySolver>> = viscous.then(|| {
+        let mut s = ExplicitViscosity::new(match scene.viscosity.wall {
+            WallCondition::NoSlip => WallFriction::NoSlip,
+            WallCondition::Slip => WallFriction::Slip,
+        });
+        s.mean = match scene.viscosity.mean {
+            ViscosityMean::Arithmetic => PairMean::Arithmetic,
+            ViscosityMean::Harmonic => PairMean::Harmonic,
+        };
+        s.cfl = scene.viscosity.cfl;
+        Box::new(s) as Box<dyn ViscositySolver>
+    });
+    let time_stepping = match scene.time_step {
+        TimeStepConfig::Adaptive { cfl, min, max } => TimeStepping::Adaptive { cfl, min, max },
+        TimeStepConfig::Fixed { dt } => TimeStepping::Fixed { dt },
+    };
+    time_stepping
+        .validate()
+        .map_err(|e| c.err("time_step", e.to_string()))?;
+    Ok(Built {
+        fluid,
+        boundary,
+        periodicity,
+        domain,
+        max_speed,
+        pressure,
+        viscosity,
+        time_stepping,
+    })
+}
+
+/// Index of the fluid block that particle id `id` was sampled from.
+fn block_of(scene: &Scene, dx: Real, id: usize) -> usize {
+    let mut start = 0;
+    for (i, b) in scene.fluids.iter().enumerate() {
+        start += sample_fluid(&b.shape, dx).len();
+        if id < start {
+            return i;
+        }
+    }
+    scene.fluids.len().saturating_sub(1)
+}

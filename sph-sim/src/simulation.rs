@@ -1,0 +1,210 @@
+//! The [`Simulation`]: a world, a pipeline and a clock.
+
+use sph_kernels::math::{Real, Vector};
+use sph_solvers::{FluidParticles, Neighborhood};
+
+use crate::scene::Scene;
+use crate::stages::{
+    Advection, BoundaryCorrection, DensitySummation, NeighborSearch, NonPressureForces, Pipeline,
+    PressureSolve, PressureStart, StabilityCheck, TimeStepSelection, VelocityPrediction,
+};
+use crate::{RunSummary, SimError, StepStats, World};
+
+/// Receives the steps and frames of a run (see [`Simulation::run`]).
+pub trait Observer {
+    /// After every step.
+    fn on_step(&mut self, _sim: &Simulation, _stats: &StepStats) -> Result<(), SimError> {
+        Ok(())
+    }
+    /// At every frame time (frame 0 is the initial state).
+    fn on_frame(&mut self, _sim: &Simulation, _frame: usize) -> Result<(), SimError> {
+        Ok(())
+    }
+}
+
+/// An SPH simulation built from a [`Scene`].
+pub struct Simulation {
+    world: World,
+    pipeline: Pipeline,
+    scene: Scene,
+    last: StepStats,
+    next_frame: usize,
+}
+
+impl Simulation {
+    /// Builds the simulation of a scene (validated first).
+    pub fn new(scene: &Scene) -> Result<Self, SimError> {
+        Self::with_origin(scene, &format!("scene {}", scene.name))
+    }
+
+    /// Like [`Simulation::new`], naming `origin` (a file, a built-in scene) in scene errors.
+    pub fn with_origin(scene: &Scene, origin: &str) -> Result<Self, SimError> {
+        let built = crate::setup::build(scene, origin)?;
+        let h = scene.support_radius();
+        let mut neighborhood = Neighborhood {
+            support_radius: h,
+            periodicity: built.periodicity,
+            ..Neighborhood::default()
+        };
+        neighborhood.fluid = sph_neighbors::NeighborLists::new();
+        let has_boundary = !built.boundary.is_empty();
+        let world = World {
+            fluid: built.fluid,
+            boundary: built.boundary,
+            neighborhood,
+            pressure: built.pressure,
+            viscosity: built.viscosity,
+            time_stepping: built.time_stepping,
+            gravity: crate::setup::v(scene.gravity),
+            gravity_ramp: scene.gravity_ramp,
+            particle_radius: scene.particle_radius,
+            kernel: scene.kernel,
+            domain: built.domain,
+            max_speed: built.max_speed,
+            time: 0.0,
+            step: 0,
+            dt: built.time_stepping.initial(),
+        };
+        let mut pipeline = Pipeline::new();
+        pipeline.push(Box::new(NeighborSearch::new(
+            scene.kernel,
+            scene.reorder_interval,
+        )));
+        pipeline.push(Box::new(DensitySummation));
+        pipeline.push(Box::new(PressureStart::new(world.pressure.name())));
+        pipeline.push(Box::new(NonPressureForces));
+        pipeline.push(Box::new(TimeStepSelection));
+        pipeline.push(Box::new(VelocityPrediction));
+        pipeline.push(Box::new(PressureSolve));
+        pipeline.push(Box::new(Advection));
+        if has_boundary && scene.boundary_correction > 0.0 {
+            pipeline.push(Box::new(BoundaryCorrection {
+                fraction: scene.boundary_correction,
+            }));
+        }
+        pipeline.push(Box::new(StabilityCheck));
+        Ok(Self {
+            world,
+            pipeline,
+            scene: scene.clone(),
+            last: StepStats::default(),
+            next_frame: 0,
+        })
+    }
+
+    /// Advances by one time step.
+    pub fn step(&mut self) -> Result<&StepStats, SimError> {
+        let start = std::time::Instant::now();
+        self.world.step += 1;
+        let mut stats = StepStats {
+            step: self.world.step,
+            ..StepStats::default()
+        };
+        if let Err(e) = self.pipeline.run(&mut self.world, &mut stats) {
+            self.world.step -= 1;
+            return Err(e);
+        }
+        self.world.time += self.world.dt;
+        stats.time = self.world.time;
+        stats.dt = self.world.dt;
+        stats.wall_seconds = start.elapsed().as_secs_f64();
+        self.last = stats;
+        Ok(&self.last)
+    }
+
+    /// Runs until `end_time`, reporting steps and frames (at the scene's frame rate) to
+    /// `observer`. Frames continue their numbering across calls.
+    pub fn run(
+        &mut self,
+        end_time: Real,
+        observer: &mut dyn Observer,
+    ) -> Result<RunSummary, SimError> {
+        let mut summary = RunSummary::default();
+        let frame_dt = 1.0 / self.scene.fps;
+        let tolerance = 1e-9 * frame_dt;
+        if self.next_frame == 0 {
+            observer.on_frame(self, 0)?;
+            self.next_frame = 1;
+        }
+        while self.world.time < end_time - tolerance {
+            self.step()?;
+            summary.add(&self.last);
+            observer.on_step(self, &self.last)?;
+            while self.world.time >= self.next_frame as Real * frame_dt - tolerance {
+                observer.on_frame(self, self.next_frame)?;
+                self.next_frame += 1;
+            }
+        }
+        Ok(summary)
+    }
+
+    /// Runs until `end_time`, calling `on_frame(sim, frame)` at every frame.
+    pub fn run_until(
+        &mut self,
+        end_time: Real,
+        on_frame: impl FnMut(&Simulation, usize) -> Result<(), SimError>,
+    ) -> Result<RunSummary, SimError> {
+        struct Frames<F>(F);
+        impl<F: FnMut(&Simulation, usize) -> Result<(), SimError>> Observer for Frames<F> {
+            fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
+                (self.0)(sim, frame)
+            }
+        }
+        self.run(end_time, &mut Frames(on_frame))
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> Real {
+        self.world.time
+    }
+
+    /// Steps completed.
+    pub fn steps(&self) -> u64 {
+        self.world.step
+    }
+
+    /// Statistics of the last step.
+    pub fn last_stats(&self) -> &StepStats {
+        &self.last
+    }
+
+    /// The scene this simulation was built from.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Fluid particles.
+    pub fn fluid(&self) -> &FluidParticles {
+        &self.world.fluid
+    }
+
+    /// The world (particles, solvers, neighbourhood).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Mutable world, for user code between steps.
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    /// The pipeline, to insert, replace or remove stages.
+    pub fn pipeline_mut(&mut self) -> &mut Pipeline {
+        &mut self.pipeline
+    }
+
+    /// Names of the pipeline's stages in order.
+    pub fn stage_names(&self) -> Vec<&'static str> {
+        self.pipeline.names()
+    }
+
+    /// Total fluid mass (kg).
+    pub fn fluid_mass(&self) -> Real {
+        self.world.fluid.mass.iter().sum()
+    }
+
+    /// Gravity (m/s^2).
+    pub fn gravity(&self) -> Vector {
+        self.world.gravity
+    }
+}

@@ -1,0 +1,491 @@
+//! The pipeline and its built-in stages.
+//!
+//! A [`Pipeline`] is an ordered list of boxed [`Stage`]s assembled from the scene: a scene
+//! without boundaries has no boundary correction stage, an inviscid one no viscosity work. User
+//! code can insert, replace or remove stages by name.
+
+use sph_kernels::math::{Real, Vector};
+use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
+use sph_neighbors::{CompactHashGrid, morton_permutation};
+use sph_solvers::{Neighborhood, StepContext, compute_density, parallel};
+
+use crate::{InstabilityError, SimError, StepStats, World};
+
+/// One stage of the time step.
+pub trait Stage: Send {
+    /// Name, used for timing reports and to address the stage in the pipeline.
+    fn name(&self) -> &'static str;
+    /// Runs the stage on the world, recording what it measured in `stats`.
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError>;
+}
+
+/// An ordered list of stages.
+#[derive(Default)]
+pub struct Pipeline {
+    stages: Vec<Box<dyn Stage>>,
+}
+
+impl Pipeline {
+    /// An empty pipeline.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a stage.
+    pub fn push(&mut self, stage: Box<dyn Stage>) {
+        self.stages.push(stage);
+    }
+
+    /// Stage names in order.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.stages.iter().map(|s| s.name()).collect()
+    }
+
+    fn position(&self, name: &str) -> Option<usize> {
+        self.stages.iter().position(|s| s.name() == name)
+    }
+
+    /// Inserts `stage` before the stage called `name`; returns the stage back if there is none.
+    pub fn insert_before(
+        &mut self,
+        name: &str,
+        stage: Box<dyn Stage>,
+    ) -> Result<(), Box<dyn Stage>> {
+        match self.position(name) {
+            Some(i) => {
+                self.stages.insert(i, stage);
+                Ok(())
+            }
+            None => Err(stage),
+        }
+    }
+
+    /// Inserts `stage` after the stage called `name`; returns the stage back if there is none.
+    pub fn insert_after(
+        &mut self,
+        name: &str,
+        stage: Box<dyn Stage>,
+    ) -> Result<(), Box<dyn Stage>> {
+        match self.position(name) {
+            Some(i) => {
+                self.stages.insert(i + 1, stage);
+                Ok(())
+            }
+            None => Err(stage),
+        }
+    }
+
+    /// Replaces the stage called `name`, returning the old one.
+    pub fn replace(&mut self, name: &str, stage: Box<dyn Stage>) -> Option<Box<dyn Stage>> {
+        let i = self.position(name)?;
+        Some(std::mem::replace(&mut self.stages[i], stage))
+    }
+
+    /// Removes the stage called `name`.
+    pub fn remove(&mut self, name: &str) -> Option<Box<dyn Stage>> {
+        let i = self.position(name)?;
+        Some(self.stages.remove(i))
+    }
+
+    /// Runs every stage once, timing each.
+    pub(crate) fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        stats.stage_seconds.clear();
+        for stage in &mut self.stages {
+            let start = std::time::Instant::now();
+            stage.run(world, stats)?;
+            stats
+                .stage_seconds
+                .push((stage.name(), start.elapsed().as_secs_f64()));
+        }
+        Ok(())
+    }
+}
+
+/// Rebuilds the fluid grid, finds fluid-fluid and fluid-boundary neighbours, evaluates the kernel
+/// on every pair, and every `reorder_interval` steps sorts the particles along a Morton curve.
+pub struct NeighborSearch {
+    kernel: KernelChoice,
+    reorder_interval: u32,
+    fluid_grid: Option<CompactHashGrid>,
+    boundary_grid: Option<CompactHashGrid>,
+}
+
+impl NeighborSearch {
+    /// A search for the given kernel; `reorder_interval = 0` never reorders.
+    pub fn new(kernel: KernelChoice, reorder_interval: u32) -> Self {
+        Self {
+            kernel,
+            reorder_interval,
+            fluid_grid: None,
+            boundary_grid: None,
+        }
+    }
+}
+
+struct EvaluateKernel<'a> {
+    neighborhood: &'a mut Neighborhood,
+    fluid: &'a [Vector],
+    boundary: &'a [Vector],
+}
+
+impl KernelVisitor for EvaluateKernel<'_> {
+    type Output = ();
+    fn visit<K: Kernel>(self, kernel: K) {
+        self.neighborhood
+            .evaluate_kernel(&kernel, self.fluid, self.boundary);
+    }
+}
+
+impl Stage for NeighborSearch {
+    fn name(&self) -> &'static str {
+        "neighbors"
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        let h = world.neighborhood.support_radius;
+        let step = world.step;
+        let nerr = |source| SimError::Neighbors { step, source };
+        if self.reorder_interval > 0 && (step - 1) % self.reorder_interval as u64 == 0 {
+            let perm = morton_permutation(&world.fluid.position, h);
+            world.fluid.permute(&perm);
+            world.pressure.reorder(&perm);
+        }
+        let periodicity = world.neighborhood.periodicity;
+        match &mut self.fluid_grid {
+            Some(g) => g.rebuild(&world.fluid.position).map_err(nerr)?,
+            None => {
+                self.fluid_grid = Some(
+                    CompactHashGrid::build(&world.fluid.position, h, &periodicity).map_err(nerr)?,
+                )
+            }
+        }
+        let grid = self.fluid_grid.as_ref().expect("built above");
+        grid.query_self(&world.fluid.position, h, &mut world.neighborhood.fluid)
+            .map_err(nerr)?;
+        if !world.boundary.is_empty() {
+            if self.boundary_grid.is_none() {
+                self.boundary_grid = Some(
+                    CompactHashGrid::build(&world.boundary.position, h, &periodicity)
+                        .map_err(nerr)?,
+                );
+            }
+            let bgrid = self.boundary_grid.as_ref().expect("built above");
+            bgrid
+                .query(
+                    &world.boundary.position,
+                    &world.fluid.position,
+                    h,
+                    &mut world.neighborhood.boundary,
+                )
+                .map_err(nerr)?;
+        }
+        self.kernel.visit(
+            h,
+            EvaluateKernel {
+                neighborhood: &mut world.neighborhood,
+                fluid: &world.fluid.position,
+                boundary: &world.boundary.position,
+            },
+        );
+        Ok(())
+    }
+}
+
+/// SPH density summation with the boundary contribution, and the density-error statistics.
+pub struct DensitySummation;
+
+impl Stage for DensitySummation {
+    fn name(&self) -> &'static str {
+        "density"
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let ctx = StepContext {
+            neighborhood: &world.neighborhood,
+            boundary: &world.boundary,
+            dt: world.dt,
+        };
+        compute_density(&mut world.fluid, &ctx);
+        let f = &world.fluid;
+        let n = f.len();
+        let compression = |i: usize| (f.density[i] / f.rest_density[i] - 1.0).max(0.0);
+        stats.mean_density_error = parallel::deterministic_sum(n, compression) / n.max(1) as Real;
+        stats.max_density_error = parallel::max_of(n, compression);
+        Ok(())
+    }
+}
+
+/// First call of the pressure solver in a step (DFSPH: divergence-free solve; WCSPH: equation of
+/// state).
+pub struct PressureStart {
+    name: &'static str,
+}
+
+impl PressureStart {
+    /// The stage for a solver called `solver` (`"dfsph"` or another).
+    pub fn new(solver: &str) -> Self {
+        Self {
+            name: if solver == "dfsph" {
+                "divergence"
+            } else {
+                "equation-of-state"
+            },
+        }
+    }
+}
+
+impl Stage for PressureStart {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let ctx = StepContext {
+            neighborhood: &world.neighborhood,
+            boundary: &world.boundary,
+            dt: world.dt,
+        };
+        let report = world
+            .pressure
+            .correct_divergence(&mut world.fluid, &ctx)
+            .map_err(|source| SimError::Solver {
+                step: world.step,
+                time: world.time as f64,
+                source,
+            })?;
+        stats.divergence_iterations = report.iterations;
+        stats.divergence_solver_error = report.error;
+        Ok(())
+    }
+}
+
+/// Non-pressure accelerations: gravity (body force) and, for viscous scenes, the explicit
+/// viscosity solver.
+pub struct NonPressureForces;
+
+impl Stage for NonPressureForces {
+    fn name(&self) -> &'static str {
+        "forces"
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        let g = world.current_gravity();
+        world.fluid.acceleration.iter_mut().for_each(|a| *a = g);
+        if let Some(visc) = world.viscosity.as_mut() {
+            let ctx = StepContext {
+                neighborhood: &world.neighborhood,
+                boundary: &world.boundary,
+                dt: world.dt,
+            };
+            visc.add_acceleration(&mut world.fluid, &ctx)
+                .map_err(|source| SimError::Solver {
+                    step: world.step,
+                    time: world.time as f64,
+                    source,
+                })?;
+        }
+        Ok(())
+    }
+}
+
+/// Chooses the step size from the predicted speeds and the solvers' bounds.
+pub struct TimeStepSelection;
+
+impl Stage for TimeStepSelection {
+    fn name(&self) -> &'static str {
+        "time-step"
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let f = &world.fluid;
+        let dt_prev = world.dt;
+        let v_max = parallel::max_of(f.len(), |i| {
+            (f.velocity[i] + dt_prev * f.acceleration[i]).length()
+        });
+        let r = world.particle_radius;
+        let bounds = [
+            world.pressure.max_time_step(r),
+            world.viscosity.as_ref().and_then(|v| v.max_time_step(f, r)),
+        ];
+        world.dt = world
+            .time_stepping
+            .select(v_max, r, bounds)
+            .map_err(|source| SimError::Solver {
+                step: world.step,
+                time: world.time as f64,
+                source,
+            })?;
+        stats.dt = world.dt;
+        Ok(())
+    }
+}
+
+/// `v* = v + dt a`, then the implicit viscosity correction if the solver has one.
+pub struct VelocityPrediction;
+
+impl Stage for VelocityPrediction {
+    fn name(&self) -> &'static str {
+        "predict"
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        use rayon::prelude::*;
+        let dt = world.dt;
+        let acc = &world.fluid.acceleration;
+        world
+            .fluid
+            .velocity
+            .par_iter_mut()
+            .zip(acc.par_iter())
+            .with_min_len(parallel::CHUNK)
+            .for_each(|(v, a)| *v += dt * *a);
+        if let Some(visc) = world.viscosity.as_mut() {
+            let ctx = StepContext {
+                neighborhood: &world.neighborhood,
+                boundary: &world.boundary,
+                dt,
+            };
+            visc.correct_velocity(&mut world.fluid, &ctx)
+                .map_err(|source| SimError::Solver {
+                    step: world.step,
+                    time: world.time as f64,
+                    source,
+                })?;
+        }
+        Ok(())
+    }
+}
+
+/// Second call of the pressure solver (DFSPH: constant-density solve; WCSPH: pressure
+/// acceleration).
+pub struct PressureSolve;
+
+impl Stage for PressureSolve {
+    fn name(&self) -> &'static str {
+        "pressure"
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let ctx = StepContext {
+            neighborhood: &world.neighborhood,
+            boundary: &world.boundary,
+            dt: world.dt,
+        };
+        let report = world
+            .pressure
+            .correct_density(&mut world.fluid, &ctx)
+            .map_err(|source| SimError::Solver {
+                step: world.step,
+                time: world.time as f64,
+                source,
+            })?;
+        stats.pressure_iterations = report.iterations;
+        stats.pressure_solver_error = report.error;
+        stats.boundary_force = world.pressure.boundary_force();
+        Ok(())
+    }
+}
+
+/// `x += dt v`, wrapped into the periodic box.
+pub struct Advection;
+
+impl Stage for Advection {
+    fn name(&self) -> &'static str {
+        "advect"
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        use rayon::prelude::*;
+        let dt = world.dt;
+        let per = world.neighborhood.periodicity;
+        let vel = &world.fluid.velocity;
+        world
+            .fluid
+            .position
+            .par_iter_mut()
+            .zip(vel.par_iter())
+            .with_min_len(parallel::CHUNK)
+            .for_each(|(x, v)| *x = per.wrap(*x + dt * *v));
+        Ok(())
+    }
+}
+
+/// The position correction of MODEL.md section 5 against boundary penetration, with the
+/// threshold distance `fraction * h` (MODEL.md uses `0.5 h`).
+pub struct BoundaryCorrection {
+    /// Threshold as a fraction of the support radius.
+    pub fraction: Real,
+}
+
+impl Stage for BoundaryCorrection {
+    fn name(&self) -> &'static str {
+        "boundary-correction"
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        if world.neighborhood.boundary.len() != world.fluid.len() {
+            return Ok(());
+        }
+        // The routine corrects within half of the length it is given.
+        let length = 2.0 * self.fraction * world.neighborhood.support_radius;
+        stats.position_corrections = sph_boundary::correct_positions_and_velocities(
+            &mut world.fluid.position,
+            &mut world.fluid.velocity,
+            &world.neighborhood.boundary,
+            &world.boundary,
+            length,
+            &world.neighborhood.periodicity,
+        );
+        Ok(())
+    }
+}
+
+/// Stops the run when a particle has a non-finite state, moves faster than the scene's bound, or
+/// leaves the domain. Reports the first offender in particle order by its stable id.
+pub struct StabilityCheck;
+
+impl Stage for StabilityCheck {
+    fn name(&self) -> &'static str {
+        "stability"
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        use rayon::prelude::*;
+        let f = &world.fluid;
+        let limit = world.max_speed;
+        let per = world.neighborhood.periodicity;
+        let domain = world.domain;
+        let problem = (0..f.len()).into_par_iter().find_first(|&i| {
+            let (x, v) = (f.position[i], f.velocity[i]);
+            !x.is_finite()
+                || !v.is_finite()
+                || v.length() > limit
+                || domain.is_some_and(|d| {
+                    (0..3).any(|a| !per.is_axis_periodic(a) && (x[a] < d.min[a] || x[a] > d.max[a]))
+                })
+        });
+        if let Some(i) = problem {
+            let (x, v) = (f.position[i], f.velocity[i]);
+            let reason = if !x.is_finite() || !v.is_finite() {
+                format!("non-finite state (position {x}, velocity {v})")
+            } else if v.length() > limit {
+                format!(
+                    "speed {:.4} m/s exceeds the bound {limit:.4} m/s",
+                    v.length()
+                )
+            } else {
+                format!("left the domain at {x}")
+            };
+            return Err(InstabilityError {
+                step: world.step,
+                time: world.time as f64,
+                particle: f.id[i],
+                reason,
+            }
+            .into());
+        }
+        stats.max_speed = f.max_speed();
+        stats.kinetic_energy = f.kinetic_energy();
+        Ok(())
+    }
+}

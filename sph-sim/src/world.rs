@@ -1,0 +1,71 @@
+//! The state a pipeline works on.
+
+use sph_boundary::BoundaryParticles;
+use sph_kernels::KernelChoice;
+use sph_kernels::math::{Aabb, Real, Vector};
+use sph_solvers::{
+    FluidParticles, Neighborhood, PressureSolver, StepContext, TimeStepping, ViscositySolver,
+};
+
+/// Everything the stages of a [`crate::Pipeline`] read and write: particles, the step's
+/// neighbourhood, the solvers and the clock. Fields are public so that user stages can work on
+/// them.
+pub struct World {
+    /// Fluid particles.
+    pub fluid: FluidParticles,
+    /// Boundary particles (static; possibly none).
+    pub boundary: BoundaryParticles,
+    /// Neighbour lists and kernel caches of the current step.
+    pub neighborhood: Neighborhood,
+    /// Pressure solver.
+    pub pressure: Box<dyn PressureSolver>,
+    /// Viscosity solver (`None` for inviscid scenes).
+    pub viscosity: Option<Box<dyn ViscositySolver>>,
+    /// Time-step control.
+    pub time_stepping: TimeStepping,
+    /// Gravity / body force per unit mass (m/s^2).
+    pub gravity: Vector,
+    /// Time over which gravity ramps up (s, 0 = none).
+    pub gravity_ramp: Real,
+    /// Particle radius `r` (m).
+    pub particle_radius: Real,
+    /// Kernel.
+    pub kernel: KernelChoice,
+    /// Region the fluid must stay in (non-periodic axes only).
+    pub domain: Option<Aabb>,
+    /// Speed beyond which the run is unstable (m/s).
+    pub max_speed: Real,
+    /// Simulated time at the start of the current step (s).
+    pub time: Real,
+    /// Number of the current step (from 1 while a step runs; steps completed otherwise).
+    pub step: u64,
+    /// Current step size (s): the previous step's until the time-step stage chooses anew.
+    pub dt: Real,
+}
+
+impl World {
+    /// The solver context of the current step.
+    pub fn context(&self) -> StepContext<'_> {
+        StepContext {
+            neighborhood: &self.neighborhood,
+            boundary: &self.boundary,
+            dt: self.dt,
+        }
+    }
+
+    /// Gravity at the current time, with the ramp applied.
+    pub fn current_gravity(&self) -> Vector {
+        if self.gravity_ramp > 0.0 && self.time < self.gravity_ramp {
+            let s =
+                0.5 * (1.0 - (sph_kernels::math::consts::PI * self.time / self.gravity_ramp).cos());
+            self.gravity * s
+        } else {
+            self.gravity
+        }
+    }
+
+    /// Support radius `h` (m).
+    pub fn support_radius(&self) -> Real {
+        self.neighborhood.support_radius
+    }
+}

@@ -1,0 +1,53 @@
+//! What a solver reads besides the fluid itself.
+
+use sph_boundary::BoundaryParticles;
+use sph_kernels::math::{Real, Vector};
+
+use crate::Neighborhood;
+
+/// Read-only inputs of a solver call in one time step.
+#[derive(Debug, Clone, Copy)]
+pub struct StepContext<'a> {
+    /// Neighbour lists and kernel caches of the step.
+    pub neighborhood: &'a Neighborhood,
+    /// Boundary particles (possibly none).
+    pub boundary: &'a BoundaryParticles,
+    /// Time step size of the step (s).
+    pub dt: Real,
+}
+
+impl<'a> StepContext<'a> {
+    /// Whether fluid particle `i`'s boundary neighbours are available (scenes without boundaries
+    /// have no boundary lists at all).
+    #[inline(always)]
+    pub fn with_boundary(&self) -> bool {
+        !self.boundary.is_empty() && self.neighborhood.boundary.len() > 0
+    }
+
+    /// Calls `f(b, w_ib, grad W_ib)` for every boundary neighbour `b` of fluid particle `i`.
+    #[inline(always)]
+    pub fn for_boundary(&self, i: usize, mut f: impl FnMut(usize, Real, Vector)) {
+        if !self.with_boundary() {
+            return;
+        }
+        let nb = &self.neighborhood;
+        let range = nb.boundary.range(i);
+        let w = &nb.boundary_kernel.w[range.clone()];
+        let g = &nb.boundary_kernel.grad[range];
+        for ((&b, &wv), &gv) in nb.boundary.neighbors(i).iter().zip(w).zip(g) {
+            f(b as usize, wv, gv);
+        }
+    }
+
+    /// Calls `f(j, w_ij, grad W_ij)` for every fluid neighbour `j` of fluid particle `i`.
+    #[inline(always)]
+    pub fn for_fluid(&self, i: usize, mut f: impl FnMut(usize, Real, Vector)) {
+        let nb = &self.neighborhood;
+        let range = nb.fluid.range(i);
+        let w = &nb.fluid_kernel.w[range.clone()];
+        let g = &nb.fluid_kernel.grad[range];
+        for ((&j, &wv), &gv) in nb.fluid.neighbors(i).iter().zip(w).zip(g) {
+            f(j as usize, wv, gv);
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! Errors of the solvers.
+
+use thiserror::Error;
+
+/// What can go wrong inside a solver on valid input: the simulation went unstable or left the
+/// range the solver can handle. Each variant names the particle (by stable id) where it applies.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolverError {
+    /// A particle's density or pressure is not finite.
+    #[error("non-finite {quantity} at particle id {id}")]
+    NonFinite {
+        /// Which quantity.
+        quantity: &'static str,
+        /// Stable id of the particle.
+        id: u32,
+    },
+    /// The adaptive time step fell below the configured minimum.
+    #[error("time step {dt:e} s fell below the minimum {min:e} s (max speed {max_speed} m/s)")]
+    TimeStepTooSmall {
+        /// Time step the criteria asked for.
+        dt: f64,
+        /// Configured lower bound.
+        min: f64,
+        /// Largest particle speed.
+        max_speed: f64,
+    },
+    /// Arrays of the fluid state disagree in length.
+    #[error("fluid field `{field}` has {len} entries, expected {expected}")]
+    FieldLength {
+        /// The field.
+        field: &'static str,
+        /// Its length.
+        len: usize,
+        /// The particle count.
+        expected: usize,
+    },
+    /// An invalid solver parameter.
+    #[error("solver parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Parameter name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+}

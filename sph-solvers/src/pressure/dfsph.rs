@@ -1,0 +1,481 @@
+//! Divergence-free SPH (Bender & Koschier 2015, 2017).
+
+use rayon::prelude::*;
+use sph_kernels::math::{Real, Vector, consts::PI};
+
+use super::{PressureSolver, SolveReport, boundary_force, check_finite, fit, gather};
+use crate::parallel::{CHUNK, deterministic_sum};
+use crate::{FluidParticles, SolverError, StepContext};
+
+/// Parameters of [`Dfsph`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DfsphParams {
+    /// Average density error at which the constant-density solver stops, as a fraction of the
+    /// rest density (0.0005 = 0.05%).
+    pub density_tolerance: Real,
+    /// Average `Drho/Dt` at which the divergence-free solver stops, as a fraction of
+    /// `rho0 / dt` (0.001 = 0.1%).
+    pub divergence_tolerance: Real,
+    /// Iterations of the constant-density solver: at least this many.
+    pub min_density_iterations: usize,
+    /// Iterations of the constant-density solver: at most this many.
+    pub max_density_iterations: usize,
+    /// Iterations of the divergence-free solver: at least this many.
+    pub min_divergence_iterations: usize,
+    /// Iterations of the divergence-free solver: at most this many.
+    pub max_divergence_iterations: usize,
+    /// Whether the divergence-free solver runs at all.
+    pub divergence_solve: bool,
+    /// Whether both solvers start from the previous step's pressure coefficients.
+    pub warm_start: bool,
+    /// Particles with fewer neighbours (fluid and boundary) than this fraction of a full
+    /// neighbourhood (`4/3 pi h^3 / V_i`) are left out of the divergence-free solve: at the free
+    /// surface a particle deficiency makes a zero divergence the wrong target.
+    pub divergence_neighbor_fraction: Real,
+    /// Relaxation factor `omega` of the Jacobi updates (`kappa += omega residual alpha /
+    /// scale`). Plain Jacobi (`omega = 1`) diverges on the high-frequency modes of the SPH
+    /// pressure operator: measured in a periodic box with a smooth divergence-free flow, kinetic
+    /// energy grows 8x within 300 steps at the default tolerance and 200x at 1e-5; with
+    /// `omega = 0.5` (as in IISPH) it decays.
+    pub relaxation: Real,
+}
+
+impl Default for DfsphParams {
+    fn default() -> Self {
+        Self {
+            density_tolerance: 0.0005,
+            divergence_tolerance: 0.001,
+            min_density_iterations: 2,
+            max_density_iterations: 100,
+            min_divergence_iterations: 1,
+            max_divergence_iterations: 100,
+            divergence_solve: true,
+            warm_start: true,
+            divergence_neighbor_fraction: 0.6,
+            relaxation: 0.5,
+        }
+    }
+}
+
+/// The DFSPH pressure solver (MODEL.md section 6).
+///
+/// Coefficients `kappa_i` are kept in physical units (`kappa_i = p_i / rho_i`), so warm starts
+/// do not depend on the time step size. The boundary enters through per-particle sums computed
+/// once per step (`sum_b psi_b grad W_ib`), so the iterations touch fluid pairs only.
+#[derive(Debug, Clone)]
+pub struct Dfsph {
+    params: DfsphParams,
+    /// `rho_i / (|F + G|^2 + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
+    /// `F = sum_j m_j grad W_ij` and `G = sum_b psi_b grad W_ib`.
+    alpha: Vec<Real>,
+    /// Total `kappa` of the last constant-density solve (warm start).
+    kappa: Vec<Real>,
+    /// Total `kappa^v` of the last divergence-free solve (warm start).
+    kappa_v: Vec<Real>,
+    /// Total `kappa` the constant-density solve applied in the step (warm start included).
+    applied: Vec<Real>,
+    /// Total `kappa^v` the divergence solve applied in the step (warm start included).
+    applied_v: Vec<Real>,
+    /// `kappa / rho` of the current iteration.
+    k_over_rho: Vec<Real>,
+    /// Per-particle residual of the current iteration.
+    residual: Vec<Real>,
+    /// `sum_j m_j grad W_ij + sum_b psi_b grad W_ib`.
+    grad_sum: Vec<Vector>,
+    /// `sum_b psi_b grad W_ib`.
+    boundary_grad: Vec<Vector>,
+    /// `sum_b psi_b v_b . grad W_ib` (moving walls).
+    boundary_flux: Vec<Real>,
+    /// Whether the particle takes part in the divergence-free solve.
+    divergence_active: Vec<bool>,
+    boundary_force: Vector,
+}
+
+impl Dfsph {
+    /// A solver with the given parameters.
+    pub fn new(params: DfsphParams) -> Result<Self, SolverError> {
+        let check = |name, value: Real| {
+            if value > 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(SolverError::InvalidParameter {
+                    name,
+                    value: value as f64,
+                    reason: "must be positive and finite",
+                })
+            }
+        };
+        check("density_tolerance", params.density_tolerance)?;
+        check("divergence_tolerance", params.divergence_tolerance)?;
+        if params.max_density_iterations < params.min_density_iterations.max(1) {
+            return Err(SolverError::InvalidParameter {
+                name: "max_density_iterations",
+                value: params.max_density_iterations as f64,
+                reason: "must be at least 1 and at least min_density_iterations",
+            });
+        }
+        if params.max_divergence_iterations < params.min_divergence_iterations.max(1) {
+            return Err(SolverError::InvalidParameter {
+                name: "max_divergence_iterations",
+                value: params.max_divergence_iterations as f64,
+                reason: "must be at least 1 and at least min_divergence_iterations",
+            });
+        }
+        if !(params.relaxation > 0.0 && params.relaxation <= 1.0) {
+            return Err(SolverError::InvalidParameter {
+                name: "relaxation",
+                value: params.relaxation as f64,
+                reason: "must lie in (0, 1]",
+            });
+        }
+        if !(0.0..=1.0).contains(&params.divergence_neighbor_fraction) {
+            return Err(SolverError::InvalidParameter {
+                name: "divergence_neighbor_fraction",
+                value: params.divergence_neighbor_fraction as f64,
+                reason: "must lie in [0, 1]",
+            });
+        }
+        Ok(Self {
+            params,
+            alpha: Vec::new(),
+            kappa: Vec::new(),
+            kappa_v: Vec::new(),
+            k_over_rho: Vec::new(),
+            applied: Vec::new(),
+            applied_v: Vec::new(),
+            residual: Vec::new(),
+            grad_sum: Vec::new(),
+            boundary_grad: Vec::new(),
+            boundary_flux: Vec::new(),
+            divergence_active: Vec::new(),
+            boundary_force: Vector::ZERO,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &DfsphParams {
+        &self.params
+    }
+
+    /// The factors `alpha_i` of the current step.
+    pub fn alpha(&self) -> &[Real] {
+        &self.alpha
+    }
+
+    /// Per-step setup: boundary sums, `alpha`, and which particles join the divergence solve.
+    fn prepare(&mut self, fluid: &FluidParticles, ctx: &StepContext) {
+        let n = fluid.len();
+        fit(&mut self.alpha, n);
+        fit(&mut self.kappa, n);
+        fit(&mut self.kappa_v, n);
+        fit(&mut self.k_over_rho, n);
+        fit(&mut self.residual, n);
+        self.grad_sum.resize(n, Vector::ZERO);
+        self.boundary_grad.resize(n, Vector::ZERO);
+        self.boundary_flux.resize(n, 0.0);
+        self.divergence_active.resize(n, false);
+        let h = ctx.neighborhood.support_radius;
+        let sphere = 4.0 / 3.0 * PI * h * h * h;
+        let fraction = self.params.divergence_neighbor_fraction;
+        let (mass, rest, rho) = (&fluid.mass, &fluid.rest_density, &fluid.density);
+        let (volume, wall_velocity) = (&ctx.boundary.volume, &ctx.boundary.velocity);
+        let nb = ctx.neighborhood;
+        self.alpha
+            .par_iter_mut()
+            .zip(self.grad_sum.par_iter_mut())
+            .zip(self.boundary_grad.par_iter_mut())
+            .zip(self.boundary_flux.par_iter_mut())
+            .zip(self.divergence_active.par_iter_mut())
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, ((((alpha, gsum), gb), flux), active))| {
+                let mut sum = Vector::ZERO;
+                let mut sum_sq = 0.0;
+                ctx.for_fluid(i, |j, _, g| {
+                    let mg = mass[j] * g;
+                    sum += mg;
+                    sum_sq += mg.length_squared();
+                });
+                let mut b_sum = Vector::ZERO;
+                let mut b_flux = 0.0;
+                ctx.for_boundary(i, |b, _, g| {
+                    let pg = rest[i] * volume[b] * g;
+                    b_sum += pg;
+                    sum_sq += pg.length_squared();
+                    b_flux += pg.dot(wall_velocity[b]);
+                });
+                // The velocity update is the adjoint of the density rate (boundary term with
+                // factor 1, as in SPlisHSPlasH), so the pressure correction is a projection
+                // that cannot add kinetic energy.
+                sum += b_sum;
+                let denom = sum.length_squared() + sum_sq;
+                *alpha = if denom > Real::MIN_POSITIVE {
+                    rho[i] / denom
+                } else {
+                    0.0
+                };
+                *gsum = sum;
+                *gb = b_sum;
+                *flux = b_flux;
+                let count = nb.fluid.count(i)
+                    + if ctx.with_boundary() {
+                        nb.boundary.count(i)
+                    } else {
+                        0
+                    };
+                let full = sphere * rest[i] / mass[i];
+                *active = count as Real >= fraction * full;
+            });
+    }
+
+    /// `Drho_i/Dt = sum_j m_j (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib`.
+    #[inline(always)]
+    fn density_rate(
+        &self,
+        i: usize,
+        velocity: &[Vector],
+        mass: &[Real],
+        ctx: &StepContext,
+    ) -> Real {
+        let vi = velocity[i];
+        let mut s = 0.0;
+        ctx.for_fluid(i, |j, _, g| s += mass[j] * (vi - velocity[j]).dot(g));
+        s + vi.dot(self.boundary_grad[i]) - self.boundary_flux[i]
+    }
+
+    /// `v_i -= dt (k_i sum_grad_i + sum_j m_j k_j grad W_ij)` with `k = kappa / rho`.
+    fn apply(&self, velocity: &mut [Vector], mass: &[Real], k: &[Real], ctx: &StepContext) {
+        let dt = ctx.dt;
+        let gsum = &self.grad_sum;
+        velocity
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, v)| {
+                let mut dv = k[i] * gsum[i];
+                ctx.for_fluid(i, |j, _, g| dv += (mass[j] * k[j]) * g);
+                *v -= dt * dv;
+            });
+    }
+}
+
+impl Dfsph {
+    /// Jacobi iterations shared by both solvers (Bender & Koschier).
+    ///
+    /// `source(i)` is the residual of particle `i` (predicted density minus rest density, or the
+    /// density rate), `None` for particles left out. Only compression is corrected: the
+    /// residual is clamped at zero, so the free surface feels no tension. `scale = dt^2`
+    /// (density) or `dt` (divergence) turns a residual into a `kappa` increment
+    /// `residual alpha / scale`, which is added to `kappa`. Returns the iterations and the final
+    /// average residual relative to the rest density.
+    #[allow(clippy::too_many_arguments)]
+    fn iterate(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+        kappa: &mut [Real],
+        k: &mut Vec<Real>,
+        scale: Real,
+        target: Real,
+        min_iterations: usize,
+        max_iterations: usize,
+        source: impl Fn(&Self, usize, &FluidParticles) -> Option<Real> + Sync,
+    ) -> (usize, Real) {
+        let n = fluid.len();
+        let omega = self.params.relaxation;
+        let mut iterations = 0;
+        loop {
+            {
+                let f = &*fluid;
+                let rho = &f.density;
+                let mut residual = std::mem::take(&mut self.residual);
+                let this = &*self;
+                residual
+                    .par_iter_mut()
+                    .zip(k.par_iter_mut())
+                    .with_min_len(CHUNK)
+                    .enumerate()
+                    .for_each(|(i, (r, k))| {
+                        let e = source(this, i, f).unwrap_or(0.0).max(0.0);
+                        *k = omega * e * this.alpha[i] / scale / rho[i];
+                        *r = e;
+                    });
+                self.residual = residual;
+            }
+            let rest = &fluid.rest_density;
+            let residual = &self.residual;
+            let error = deterministic_sum(n, |i| residual[i] / rest[i]) / n as Real;
+            if (error <= target && iterations >= min_iterations) || iterations >= max_iterations {
+                return (iterations, error);
+            }
+            kappa
+                .par_iter_mut()
+                .zip(k.par_iter())
+                .zip(fluid.density.par_iter())
+                .for_each(|((kappa, k), rho)| *kappa += k * rho);
+            self.apply(&mut fluid.velocity, &fluid.mass, k, ctx);
+            iterations += 1;
+        }
+    }
+}
+
+impl PressureSolver for Dfsph {
+    fn name(&self) -> &'static str {
+        "dfsph"
+    }
+
+    fn correct_divergence(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+    ) -> Result<SolveReport, SolverError> {
+        check_finite("density", &fluid.density, &fluid.id)?;
+        self.prepare(fluid, ctx);
+        let n = fluid.len();
+        if !self.params.divergence_solve || n == 0 {
+            self.kappa_v.iter_mut().for_each(|k| *k = 0.0);
+            self.applied_v.clear();
+            return Ok(SolveReport::default());
+        }
+        let dt = ctx.dt;
+        let mut kappa_v = std::mem::take(&mut self.kappa_v);
+        let mut k = std::mem::take(&mut self.k_over_rho);
+        // Warm start with half of the previous step's solution (Bender & Koschier 2017), only
+        // where the fluid is still being compressed: elsewhere it would push apart particles
+        // that already separate, and the iterations (which only add pressure) could not take
+        // it back. The stored value is then this step's increments alone, as in
+        // SPlisHSPlasH, so that pressure cannot ratchet up from step to step.
+        let mut applied = std::mem::take(&mut self.applied_v);
+        applied.clear();
+        applied.resize(n, 0.0);
+        if self.params.warm_start {
+            let (velocity, mass, rho) = (&fluid.velocity, &fluid.mass, &fluid.density);
+            let this = &*self;
+            k.par_iter_mut()
+                .zip(applied.par_iter_mut())
+                .zip(kappa_v.par_iter())
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(i, ((k, a), kv))| {
+                    let compressing = this.divergence_active[i]
+                        && this.density_rate(i, velocity, mass, ctx) > 0.0;
+                    *a = if compressing { 0.5 * kv } else { 0.0 };
+                    *k = *a / rho[i];
+                });
+            self.apply(&mut fluid.velocity, &fluid.mass, &k, ctx);
+        }
+        kappa_v.iter_mut().for_each(|kv| *kv = 0.0);
+        let (iterations, error) = self.iterate(
+            fluid,
+            ctx,
+            &mut kappa_v,
+            &mut k,
+            dt,
+            self.params.divergence_tolerance / dt,
+            self.params.min_divergence_iterations,
+            self.params.max_divergence_iterations,
+            |this, i, f| {
+                this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, &f.mass, ctx))
+            },
+        );
+        applied
+            .par_iter_mut()
+            .zip(kappa_v.par_iter())
+            .for_each(|(a, kv)| *a += kv);
+        self.applied_v = applied;
+        self.kappa_v = kappa_v;
+        self.k_over_rho = k;
+        Ok(SolveReport {
+            iterations,
+            error: error * dt,
+        })
+    }
+
+    fn correct_density(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+    ) -> Result<SolveReport, SolverError> {
+        let n = fluid.len();
+        if n == 0 {
+            return Ok(SolveReport::default());
+        }
+        let dt = ctx.dt;
+        let mut kappa = std::mem::take(&mut self.kappa);
+        let mut k = std::mem::take(&mut self.k_over_rho);
+        // Warm start as in the divergence solve (full previous increments, compressing
+        // particles only); `applied` keeps what the warm start contributed to the pressure.
+        let mut applied = std::mem::take(&mut self.applied);
+        applied.clear();
+        applied.resize(n, 0.0);
+        if self.params.warm_start {
+            let (velocity, mass, rho, rest) = (
+                &fluid.velocity,
+                &fluid.mass,
+                &fluid.density,
+                &fluid.rest_density,
+            );
+            let this = &*self;
+            k.par_iter_mut()
+                .zip(applied.par_iter_mut())
+                .zip(kappa.par_iter())
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(i, ((k, a), kappa))| {
+                    let predicted = rho[i] + dt * this.density_rate(i, velocity, mass, ctx);
+                    *a = if predicted > rest[i] { *kappa } else { 0.0 };
+                    *k = *a / rho[i];
+                });
+            self.apply(&mut fluid.velocity, &fluid.mass, &k, ctx);
+        }
+        kappa.iter_mut().for_each(|kv| *kv = 0.0);
+        let (iterations, error) = self.iterate(
+            fluid,
+            ctx,
+            &mut kappa,
+            &mut k,
+            dt * dt,
+            self.params.density_tolerance,
+            self.params.min_density_iterations,
+            self.params.max_density_iterations,
+            |this, i, f| {
+                let rate = this.density_rate(i, &f.velocity, &f.mass, ctx);
+                Some(f.density[i] + dt * rate - f.rest_density[i])
+            },
+        );
+        // Pressure applied in this step: p_i = (warm start + increments) rho_i.
+        applied
+            .par_iter_mut()
+            .zip(kappa.par_iter())
+            .for_each(|(a, kappa)| *a += kappa);
+        let rho = &fluid.density;
+        fluid
+            .pressure
+            .par_iter_mut()
+            .zip(applied.par_iter())
+            .enumerate()
+            .for_each(|(i, (p, a))| *p = a * rho[i]);
+        check_finite("pressure", &fluid.pressure, &fluid.id)?;
+        let with_v = self.applied_v.len() == n;
+        self.boundary_force = boundary_force(fluid, ctx, |i| {
+            (applied[i] + if with_v { self.applied_v[i] } else { 0.0 }) / rho[i]
+        });
+        self.applied = applied;
+        self.kappa = kappa;
+        self.k_over_rho = k;
+        Ok(SolveReport { iterations, error })
+    }
+
+    fn max_time_step(&self, _particle_radius: Real) -> Option<Real> {
+        None
+    }
+
+    fn reorder(&mut self, perm: &[u32]) {
+        gather(&mut self.kappa, perm);
+        gather(&mut self.kappa_v, perm);
+    }
+
+    fn boundary_force(&self) -> Vector {
+        self.boundary_force
+    }
+}

@@ -1,0 +1,138 @@
+//! Weakly compressible SPH (Becker & Teschner 2007) with the Tait equation of state.
+
+use rayon::prelude::*;
+use sph_kernels::math::{Real, Vector};
+
+use super::{PressureSolver, SolveReport, boundary_force, check_finite};
+use crate::{FluidParticles, SolverError, StepContext};
+
+/// Parameters of [`Wcsph`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WcsphParams {
+    /// Numerical speed of sound `c_s` (m/s), about ten times the largest expected flow speed.
+    pub speed_of_sound: Real,
+    /// Tait exponent (7 for water).
+    pub exponent: Real,
+    /// Acoustic CFL factor: `dt <= cfl * 2r / c_s`.
+    pub acoustic_cfl: Real,
+}
+
+impl Default for WcsphParams {
+    fn default() -> Self {
+        Self {
+            speed_of_sound: 30.0,
+            exponent: 7.0,
+            acoustic_cfl: 0.4,
+        }
+    }
+}
+
+/// WCSPH: `p_i = rho0 c_s^2 / 7 ((rho_i / rho0)^7 - 1)`, clamped at zero (MODEL.md section 6),
+/// and `a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_ij - sum_b psi_b p_i / rho_i^2
+/// grad W_ib` (Akinci et al. 2012).
+#[derive(Debug, Clone)]
+pub struct Wcsph {
+    params: WcsphParams,
+    /// `p_i / rho_i^2` of the step.
+    p_over_rho2: Vec<Real>,
+    boundary_force: Vector,
+}
+
+impl Wcsph {
+    /// A solver with the given parameters.
+    pub fn new(params: WcsphParams) -> Result<Self, SolverError> {
+        let positive = |name, value: Real| {
+            if value > 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(SolverError::InvalidParameter {
+                    name,
+                    value: value as f64,
+                    reason: "must be positive and finite",
+                })
+            }
+        };
+        positive("speed_of_sound", params.speed_of_sound)?;
+        positive("exponent", params.exponent)?;
+        positive("acoustic_cfl", params.acoustic_cfl)?;
+        Ok(Self {
+            params,
+            p_over_rho2: Vec::new(),
+            boundary_force: Vector::ZERO,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &WcsphParams {
+        &self.params
+    }
+}
+
+impl PressureSolver for Wcsph {
+    fn name(&self) -> &'static str {
+        "wcsph"
+    }
+
+    fn correct_divergence(
+        &mut self,
+        fluid: &mut FluidParticles,
+        _ctx: &StepContext,
+    ) -> Result<SolveReport, SolverError> {
+        let c2 = self.params.speed_of_sound * self.params.speed_of_sound;
+        let gamma = self.params.exponent;
+        let (density, rest) = (&fluid.density, &fluid.rest_density);
+        fluid
+            .pressure
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, p)| {
+                let b = rest[i] * c2 / gamma;
+                *p = (b * ((density[i] / rest[i]).powf(gamma) - 1.0)).max(0.0);
+            });
+        check_finite("pressure", &fluid.pressure, &fluid.id)?;
+        super::fit(&mut self.p_over_rho2, fluid.len());
+        let (p, rho) = (&fluid.pressure, &fluid.density);
+        self.p_over_rho2
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, k)| *k = p[i] / (rho[i] * rho[i]));
+        Ok(SolveReport::default())
+    }
+
+    fn correct_density(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+    ) -> Result<SolveReport, SolverError> {
+        let dt = ctx.dt;
+        let k = &self.p_over_rho2;
+        let (mass, rest, volume) = (&fluid.mass, &fluid.rest_density, &ctx.boundary.volume);
+        fluid
+            .velocity
+            .par_iter_mut()
+            .with_min_len(crate::parallel::CHUNK)
+            .enumerate()
+            .for_each(|(i, v)| {
+                let mut a = Vector::ZERO;
+                ctx.for_fluid(i, |j, _, g| a -= mass[j] * (k[i] + k[j]) * g);
+                let mut gb = Vector::ZERO;
+                ctx.for_boundary(i, |b, _, g| gb += volume[b] * g);
+                a -= rest[i] * k[i] * gb;
+                *v += dt * a;
+            });
+        self.boundary_force = boundary_force(fluid, ctx, |i| k[i]);
+        Ok(SolveReport::default())
+    }
+
+    fn max_time_step(&self, particle_radius: Real) -> Option<Real> {
+        Some(self.params.acoustic_cfl * 2.0 * particle_radius / self.params.speed_of_sound)
+    }
+
+    fn reorder(&mut self, _perm: &[u32]) {
+        // No state carried across steps.
+    }
+
+    fn boundary_force(&self) -> Vector {
+        self.boundary_force
+    }
+}
