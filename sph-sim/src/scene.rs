@@ -500,6 +500,58 @@ impl Scene {
         self.support_ratio * self.spacing()
     }
 
+    /// A numerical speed of sound for WCSPH: ten times the larger of the free-fall speed
+    /// `sqrt(2 |g| H)` over the fluid's height `H` (along gravity) and the fastest initial speed,
+    /// so that density errors stay near 1% (MODEL.md section 6).
+    pub fn default_speed_of_sound(&self) -> Real {
+        let g = self.gravity;
+        let g_len = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+        let mut lo = Real::INFINITY;
+        let mut hi = Real::NEG_INFINITY;
+        let mut v_max: Real = 0.0;
+        for f in &self.fluids {
+            let (a, b) = match f.shape {
+                FluidShape::Box { min, max } => (min, max),
+                FluidShape::Sphere { center, radius } => (
+                    [center[0] - radius, center[1] - radius, center[2] - radius],
+                    [center[0] + radius, center[1] + radius, center[2] + radius],
+                ),
+            };
+            if g_len > 0.0 {
+                for corner in 0..8 {
+                    let p = [
+                        if corner & 1 == 0 { a[0] } else { b[0] },
+                        if corner & 2 == 0 { a[1] } else { b[1] },
+                        if corner & 4 == 0 { a[2] } else { b[2] },
+                    ];
+                    let along = -(p[0] * g[0] + p[1] * g[1] + p[2] * g[2]) / g_len;
+                    lo = lo.min(along);
+                    hi = hi.max(along);
+                }
+            }
+            let v = f.velocity;
+            v_max = v_max.max((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
+        }
+        let height = if hi > lo { hi - lo } else { 0.0 };
+        let speed = (2.0 * g_len * height).sqrt().max(v_max);
+        if speed > 0.0 { 10.0 * speed } else { 10.0 }
+    }
+
+    /// The scene with its pressure solver switched to `kind` (`"dfsph"` or `"wcsph"`, the latter
+    /// with [`Scene::default_speed_of_sound`]); the current solver's settings are kept when the
+    /// kind does not change. Returns `None` for an unknown kind.
+    pub fn with_pressure_solver(mut self, kind: &str) -> Option<Scene> {
+        if self.pressure.kind() == kind {
+            return Some(self);
+        }
+        self.pressure = match kind {
+            "dfsph" => PressureConfig::dfsph(),
+            "wcsph" => PressureConfig::wcsph(self.default_speed_of_sound()),
+            _ => return None,
+        };
+        Some(self)
+    }
+
     /// A builder starting from an empty scene with defaults.
     pub fn builder(name: impl Into<String>) -> crate::SceneBuilder {
         crate::SceneBuilder::new(name)
