@@ -65,7 +65,7 @@ impl Default for DfsphParams {
 #[derive(Debug, Clone)]
 pub struct Dfsph {
     params: DfsphParams,
-    /// `rho_i / (|F + G|^2 + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
+    /// `rho_i / ((F + 2G).(F + G) + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
     /// `F = sum_j m_j grad W_ij` and `G = sum_b psi_b grad W_ib`.
     alpha: Vec<Real>,
     /// Total `kappa` of the last constant-density solve (warm start).
@@ -80,7 +80,7 @@ pub struct Dfsph {
     k_over_rho: Vec<Real>,
     /// Per-particle residual of the current iteration.
     residual: Vec<Real>,
-    /// `sum_j m_j grad W_ij + sum_b psi_b grad W_ib`.
+    /// `F + 2G`: the push of a particle's own pressure (mirrored boundary).
     grad_sum: Vec<Vector>,
     /// `sum_b psi_b grad W_ib`.
     boundary_grad: Vec<Vector>,
@@ -204,11 +204,19 @@ impl Dfsph {
                     sum_sq += pg.length_squared();
                     b_flux += pg.dot(wall_velocity[b]);
                 });
-                // The velocity update is the adjoint of the density rate (boundary term with
-                // factor 1, as in SPlisHSPlasH), so the pressure correction is a projection
-                // that cannot add kinetic energy.
-                sum += b_sum;
-                let denom = sum.length_squared() + sum_sq;
+                // Boundary pressure is mirrored from the fluid particle (p_b = p_i, rho_b =
+                // rho_i, MODEL.md section 5), which doubles the boundary term of the velocity
+                // update: dv_i = -dt k_i (F + 2G) - dt sum_j m_j k_j grad W_ij, with F = sum_j
+                // m_j grad W_ij and G = sum_b psi_b grad W_ib, while the density rate sees
+                // F + G. (With a single boundary term a wall particle of a lattice wall, where
+                // F + G vanishes, could only hold its neighbours up by its own pressure
+                // growing without bound: measured, three times the hydrostatic pressure in a
+                // tank's corners.) The diagonal of the density response is then
+                // (F + 2G).(F + G) + sum_j |m_j grad W_ij|^2, with the boundary terms of the
+                // squared sum included as MODEL.md asks.
+                let push = sum + 2.0 * b_sum;
+                let denom = push.dot(sum + b_sum).max(0.0) + sum_sq;
+                let sum = push;
                 *alpha = if denom > Real::MIN_POSITIVE {
                     rho[i] / denom
                 } else {

@@ -92,8 +92,9 @@ pub(crate) fn check_finite(
     }
 }
 
-/// `sum_i m_i k_i sum_b rho0_i V_b grad W_ib`: the force on the boundary of pressure
-/// coefficients `k_i` (`p_i / rho_i^2` for WCSPH, `kappa_i / rho_i` for DFSPH).
+/// `2 sum_i m_i k_i sum_b rho0_i V_b grad W_ib`: the force on the boundary of pressure
+/// coefficients `k_i` (`p_i / rho_i^2` for WCSPH, `kappa_i / rho_i` for DFSPH), with the
+/// boundary pressure mirrored from the fluid (`p_b = p_i`, `rho_b = rho_i`).
 pub(crate) fn boundary_force(
     fluid: &FluidParticles,
     ctx: &StepContext,
@@ -113,7 +114,7 @@ pub(crate) fn boundary_force(
                 for i in c * crate::parallel::CHUNK..((c + 1) * crate::parallel::CHUNK).min(n) {
                     let mut g = Vector::ZERO;
                     ctx.for_boundary(i, |b, _, grad| g += volume[b] * grad);
-                    f += fluid.mass[i] * k(i) * fluid.rest_density[i] * g;
+                    f += 2.0 * fluid.mass[i] * k(i) * fluid.rest_density[i] * g;
                 }
                 f
             })

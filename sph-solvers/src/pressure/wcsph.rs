@@ -28,8 +28,8 @@ impl Default for WcsphParams {
 }
 
 /// WCSPH: `p_i = rho0 c_s^2 / 7 ((rho_i / rho0)^7 - 1)`, clamped at zero (MODEL.md section 6),
-/// and `a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_ij - sum_b psi_b p_i / rho_i^2
-/// grad W_ib` (Akinci et al. 2012).
+/// and `a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_ij - 2 sum_b psi_b p_i / rho_i^2
+/// grad W_ib` (boundary pressure mirrored from the fluid particle, `p_b = p_i`).
 #[derive(Debug, Clone)]
 pub struct Wcsph {
     params: WcsphParams,
@@ -117,7 +117,8 @@ impl PressureSolver for Wcsph {
                 ctx.for_fluid(i, |j, _, g| a -= mass[j] * (k[i] + k[j]) * g);
                 let mut gb = Vector::ZERO;
                 ctx.for_boundary(i, |b, _, g| gb += volume[b] * g);
-                a -= rest[i] * k[i] * gb;
+                // Mirrored boundary pressure: p_i/rho_i^2 + p_b/rho_b^2 = 2 p_i/rho_i^2.
+                a -= 2.0 * rest[i] * k[i] * gb;
                 *v += dt * a;
             });
         self.boundary_force = boundary_force(fluid, ctx, |i| k[i]);

@@ -1,0 +1,458 @@
+//! `sph run`: run a scene, write frames, statistics and the resolved scene, report.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use sph_sim::{Observer, Recorder, RunSummary, SimError, Simulation, StepStats};
+
+use crate::load::{self, Loaded};
+use crate::report::{self, StageTime};
+use crate::{Solver, format};
+
+/// Options of `sph run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// A JSON scene file, or the name of a built-in scene (see `sph scenes`); without it, the
+    /// built-in dam-break runs.
+    #[arg(value_name = "SCENE")]
+    pub scene: Option<String>,
+
+    /// Output folder; the default is out/NAME, NAME being the scene's name.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+
+    /// Simulated time to stop at, in seconds (replaces the scene's end_time).
+    #[arg(long, value_name = "SECONDS", value_parser = crate::positive, allow_negative_numbers = true)]
+    pub end_time: Option<f64>,
+
+    /// Frames written per simulated second (replaces the scene's fps).
+    #[arg(long, value_name = "N", value_parser = crate::positive, allow_negative_numbers = true)]
+    pub fps: Option<f64>,
+
+    /// Worker threads; the default is one per CPU core.
+    #[arg(long, value_name = "N", value_parser = crate::thread_count)]
+    pub threads: Option<usize>,
+
+    /// Pressure solver (replaces the scene's; WCSPH gets the scene's default speed of sound).
+    #[arg(long, value_enum, value_name = "SOLVER")]
+    pub solver: Option<Solver>,
+
+    /// Write no PLY frames, only stats.csv and scene.json.
+    #[arg(long)]
+    pub no_frames: bool,
+
+    /// No progress bar and no report: only errors and the final one-line result.
+    #[arg(short, long, conflicts_with = "verbose")]
+    pub quiet: bool,
+
+    /// Also print the solver settings before the run and a detailed per-stage timing table.
+    #[arg(short, long)]
+    pub verbose: bool,
+}
+
+/// A file or folder name made of the scene name: characters other than letters, digits, `-`,
+/// `_` and `.` become `_`.
+fn folder_name(name: &str) -> String {
+    let s: String = name
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.chars().all(|c| c == '.') {
+        "scene".into()
+    } else {
+        s
+    }
+}
+
+/// Removes `frame_NNNNN.ply` files of an earlier run from `OUT/frames`, so that the folder
+/// holds the frames of this run only.
+fn remove_old_frames(out: &Path) -> Result<usize> {
+    let dir = out.join("frames");
+    let entries = match std::fs::read_dir(&dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(e).with_context(|| format!("{}: cannot list", dir.display())),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry.with_context(|| format!("{}: cannot list", dir.display()))?;
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let is_frame = name
+            .strip_prefix("frame_")
+            .and_then(|s| s.strip_suffix(".ply"))
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+        if is_frame {
+            let path = entry.path();
+            std::fs::remove_file(&path).with_context(|| {
+                format!(
+                    "{}: cannot remove the frame of an earlier run",
+                    path.display()
+                )
+            })?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
+/// Wraps the [`Recorder`]: forwards every step and frame, draws the progress bar (at most ten
+/// times a second) and keeps per-stage maxima for the verbose report.
+struct Progress {
+    recorder: Recorder,
+    bar: Option<ProgressBar>,
+    end_time: f64,
+    start: Instant,
+    last_draw: Option<Instant>,
+    steps: u64,
+    stages: Vec<StageTime>,
+    last_time: f64,
+}
+
+/// Progress bar positions are simulated microseconds.
+fn micros(t: f64) -> u64 {
+    (t.max(0.0) * 1e6).round() as u64
+}
+
+impl Progress {
+    fn new(recorder: Recorder, end_time: f64, show_bar: bool) -> Self {
+        let bar = show_bar.then(|| {
+            let bar = ProgressBar::with_draw_target(
+                Some(micros(end_time)),
+                ProgressDrawTarget::stderr_with_hz(10),
+            );
+            let style = ProgressStyle::with_template(
+                "[{elapsed_precise}] {bar:30.cyan/blue} {msg} ETA {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+            bar.set_style(style);
+            bar
+        });
+        let mut progress = Self {
+            recorder,
+            bar,
+            end_time,
+            start: Instant::now(),
+            last_draw: None,
+            steps: 0,
+            stages: Vec::new(),
+            last_time: 0.0,
+        };
+        progress.draw(0.0);
+        progress
+    }
+
+    fn draw(&mut self, time: f64) {
+        let Some(bar) = &self.bar else { return };
+        let now = Instant::now();
+        if self
+            .last_draw
+            .is_some_and(|t| now.duration_since(t) < Duration::from_millis(100))
+        {
+            return;
+        }
+        self.last_draw = Some(now);
+        let elapsed = now.duration_since(self.start).as_secs_f64();
+        let rate = if elapsed > 0.0 {
+            self.steps as f64 / elapsed
+        } else {
+            0.0
+        };
+        bar.set_position(micros(time));
+        bar.set_message(format!(
+            "t = {time:.4} / {:.4} s, {rate:.1} steps/s, {} frames",
+            self.end_time,
+            self.recorder.frames_written()
+        ));
+    }
+
+    fn clear(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn on_step(&mut self, sim: &Simulation, stats: &StepStats) -> Result<(), SimError> {
+        self.recorder.on_step(sim, stats)?;
+        self.steps += 1;
+        self.last_time = crate::real(stats.time);
+        report::accumulate(&mut self.stages, &stats.stage_seconds);
+        self.draw(crate::real(stats.time));
+        Ok(())
+    }
+
+    fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
+        self.recorder.on_frame(sim, frame)
+    }
+}
+
+/// Runs `sph run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let wall = Instant::now();
+    let Loaded { mut scene, origin } = load::scene(args.scene.as_deref())?;
+    if let Some(t) = args.end_time {
+        scene.end_time = crate::to_real(t);
+    }
+    if let Some(fps) = args.fps {
+        scene.fps = crate::to_real(fps);
+    }
+    if let Some(solver) = args.solver {
+        scene = scene
+            .with_pressure_solver(solver.name())
+            .with_context(|| format!("unknown pressure solver `{}`", solver.name()))?;
+    }
+    let mut sim = Simulation::with_origin(&scene, &origin)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(folder_name(&scene.name)));
+    let write_frames = !args.no_frames;
+    let removed = if write_frames {
+        remove_old_frames(&out)?
+    } else {
+        0
+    };
+    let recorder = Recorder::create(&out, &sim, write_frames)?;
+    let fluid = sim.fluid().len() as u64;
+    let boundary = sim.world().boundary.len() as u64;
+    if args.verbose {
+        print_settings(&sim, &origin, &out, write_frames);
+        if removed > 0 {
+            println!("  (removed {removed} frames of an earlier run from the output folder)");
+        }
+    }
+    if !args.quiet {
+        println!(
+            "Running {} ({}): {} fluid and {} boundary particles to t = {} s, output in {}",
+            scene.name,
+            origin,
+            format::count(fluid),
+            format::count(boundary),
+            scene.end_time,
+            out.display()
+        );
+    }
+    let end_time = scene.end_time;
+    let mut progress = Progress::new(recorder, crate::real(end_time), !args.quiet);
+    let result = sim.run(end_time, &mut progress);
+    progress.clear();
+    let frames = progress.recorder.frames_written();
+    let summary = result.with_context(|| {
+        let written = match (write_frames, frames) {
+            (false, _) => "no frames were written (--no-frames)".to_string(),
+            (true, 1) => format!(
+                "the frame written before it is in {}",
+                out.join("frames").display()
+            ),
+            (true, n) => format!(
+                "the {n} frames written before it are in {}",
+                out.join("frames").display()
+            ),
+        };
+        let steps = match progress.steps {
+            1 => "1 completed step".to_string(),
+            n => format!("{} completed steps", format::count(n)),
+        };
+        format!(
+            "the run of {} stopped after {steps} (t = {:.6} s); {written}, and stats.csv has \
+             a row per completed step",
+            scene.name, progress.last_time
+        )
+    })?;
+    let wall = wall.elapsed();
+    let result = RunResult {
+        sim: &sim,
+        summary: &summary,
+        fluid,
+        boundary,
+        frames,
+        write_frames,
+        out: &out,
+        wall,
+    };
+    if args.quiet {
+        result.print_line();
+    } else {
+        result.print_report(&progress.stages, args.verbose);
+    }
+    Ok(())
+}
+
+/// A settings value as compact JSON, for the verbose report.
+macro_rules! json {
+    ($value:expr) => {
+        serde_json::to_string($value).unwrap_or_else(|e| format!("(cannot show: {e})"))
+    };
+}
+
+fn print_settings(sim: &Simulation, origin: &str, out: &Path, write_frames: bool) {
+    let scene = sim.scene();
+    let world = sim.world();
+    println!("Settings");
+    println!("  scene           {} ({origin})", scene.name);
+    if !scene.description.is_empty() {
+        println!("  description     {}", scene.description);
+    }
+    println!(
+        "  particles       {} fluid, {} boundary",
+        format::count(sim.fluid().len() as u64),
+        format::count(world.boundary.len() as u64)
+    );
+    println!(
+        "  resolution      r = {} m, spacing {} m, support radius h = {} m ({})",
+        scene.particle_radius,
+        scene.spacing(),
+        scene.support_radius(),
+        scene.kernel.name()
+    );
+    println!("  pressure        {}", json!(&scene.pressure));
+    println!("  time step       {}", json!(&scene.time_step));
+    if world.viscosity.is_some() {
+        println!("  viscosity       {}", json!(&scene.viscosity));
+    } else {
+        println!("  viscosity       none (inviscid materials)");
+    }
+    println!(
+        "  gravity         {:?} m/s^2 (ramp {} s)",
+        scene.gravity, scene.gravity_ramp
+    );
+    println!("  speed bound     {:.3} m/s", world.max_speed);
+    println!(
+        "  run             to t = {} s, {} frames/s, frames {}",
+        scene.end_time,
+        scene.fps,
+        if write_frames { "on" } else { "off" }
+    );
+    println!("  threads         {}", rayon::current_num_threads());
+    println!("  pipeline        {}", sim.stage_names().join(" > "));
+    println!("  output          {}", out.display());
+}
+
+/// What a finished run reports.
+struct RunResult<'a> {
+    sim: &'a Simulation,
+    summary: &'a RunSummary,
+    fluid: u64,
+    boundary: u64,
+    frames: usize,
+    write_frames: bool,
+    out: &'a Path,
+    wall: Duration,
+}
+
+impl RunResult<'_> {
+    /// Fluid particles times steps per second of wall time in steps.
+    fn throughput(&self) -> f64 {
+        let s = self.summary.step_seconds;
+        if s > 0.0 {
+            self.fluid as f64 * self.summary.steps as f64 / s
+        } else {
+            f64::NAN
+        }
+    }
+
+    fn print_line(&self) {
+        println!(
+            "{}: {} steps to t = {:.4} s in {} ({} fluid particles, {} particle-steps/s), {} \
+             frames, output in {}",
+            self.sim.scene().name,
+            format::count(self.summary.steps),
+            self.sim.time(),
+            format::duration(self.wall),
+            format::count(self.fluid),
+            format::si(self.throughput()),
+            self.frames,
+            self.out.display()
+        );
+    }
+
+    fn print_report(&self, stages: &[StageTime], verbose: bool) {
+        let s = self.summary;
+        let steps = s.steps.max(1) as f64;
+        println!("Done.");
+        println!(
+            "  particles        {} fluid, {} boundary",
+            format::count(self.fluid),
+            format::count(self.boundary)
+        );
+        println!(
+            "  steps            {} (mean dt {:.3e} s)",
+            format::count(s.steps),
+            crate::real(self.sim.time()) / steps
+        );
+        println!("  simulated time   {:.6} s", self.sim.time());
+        println!(
+            "  wall time        {} ({} in steps, {} ms/step)",
+            format::duration(self.wall),
+            format::seconds(s.step_seconds),
+            format::ms(s.step_seconds / steps)
+        );
+        println!(
+            "  throughput       {} particle-steps/s",
+            format::si(self.throughput())
+        );
+        println!(
+            "  solver           {}: {:.2} pressure and {:.2} divergence iterations per step (mean)",
+            self.sim.world().pressure.name(),
+            s.mean_pressure_iterations(),
+            s.mean_divergence_iterations()
+        );
+        println!(
+            "  density error    {:.4}% (mean over steps of the mean compression)",
+            100.0 * s.mean_density_error()
+        );
+        if self.write_frames {
+            println!(
+                "  frames           {} in {}",
+                self.frames,
+                self.out.join("frames").display()
+            );
+        } else {
+            println!("  frames           none (--no-frames)");
+        }
+        println!(
+            "  output           {} (stats.csv, scene.json)",
+            self.out.display()
+        );
+        let stages: Vec<StageTime> = if verbose {
+            stages
+                .iter()
+                .map(|t| StageTime {
+                    name: t.name,
+                    total: t.total,
+                    max: t.max,
+                })
+                .collect()
+        } else {
+            s.stage_seconds
+                .iter()
+                .map(|&(name, total)| StageTime {
+                    name,
+                    total,
+                    max: None,
+                })
+                .collect()
+        };
+        println!();
+        report::print_stage_times(&stages, s.steps, s.step_seconds, verbose);
+        let outside = self.wall.as_secs_f64() - s.step_seconds;
+        if outside > 0.0 {
+            println!(
+                "  outside steps: {} (setup, frames and stats.csv output)",
+                format::seconds(outside)
+            );
+        }
+    }
+}
