@@ -129,9 +129,10 @@ impl Progress {
             let bar = ProgressBar::with_draw_target(
                 Some(micros(end_time)),
                 ProgressDrawTarget::stderr_with_hz(10),
-            );
+            )
+            .with_message(format!("t = 0.000/{end_time:.3} s"));
             let style = ProgressStyle::with_template(
-                "[{elapsed_precise}] {bar:30.cyan/blue} {msg} ETA {eta}",
+                "[{elapsed_precise}] {bar:24.cyan/blue} {msg}, ETA {eta}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
@@ -168,12 +169,11 @@ impl Progress {
         } else {
             0.0
         };
-        bar.set_position(micros(time));
         bar.set_message(format!(
-            "t = {time:.4} / {:.4} s, {rate:.1} steps/s, {} frames",
-            self.end_time,
-            self.recorder.frames_written()
+            "t = {time:.3}/{:.3} s, {rate:.1} steps/s",
+            self.end_time
         ));
+        bar.set_position(micros(time));
     }
 
     fn clear(&self) {

@@ -458,6 +458,7 @@ pub(crate) struct Built {
     pub pressure: Box<dyn PressureSolver>,
     pub viscosity: Option<Box<dyn ViscositySolver>>,
     pub time_stepping: TimeStepping,
+    pub initial_dt: Real,
 }
 
 struct VolumeVisitor<'a> {
@@ -673,6 +674,15 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     time_stepping
         .validate()
         .map_err(|e| c.err("time_step", e.to_string()))?;
+    // First step: the CFL step of the free-fall speed over the fluid's height (the velocity
+    // field is still at rest, so the CFL condition alone would allow the largest step).
+    let initial_dt = match time_stepping {
+        TimeStepping::Fixed { dt } => dt,
+        TimeStepping::Adaptive { cfl, min, max } => {
+            let speed = scene.default_speed_of_sound() / 10.0;
+            (cfl * r / speed).clamp(min, max)
+        }
+    };
     Ok(Built {
         fluid,
         boundary,
@@ -682,6 +692,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         pressure,
         viscosity,
         time_stepping,
+        initial_dt,
     })
 }
 

@@ -63,7 +63,8 @@ impl Simulation {
             max_speed: built.max_speed,
             time: 0.0,
             step: 0,
-            dt: built.time_stepping.initial(),
+            dt: built.initial_dt,
+            last_pressure_iterations: 0,
         };
         let mut pipeline = Pipeline::new();
         pipeline.push(Box::new(NeighborSearch::new(
@@ -105,6 +106,7 @@ impl Simulation {
             return Err(e);
         }
         self.world.time += self.world.dt;
+        self.world.last_pressure_iterations = stats.pressure_iterations;
         stats.time = self.world.time;
         stats.dt = self.world.dt;
         stats.wall_seconds = start.elapsed().as_secs_f64();

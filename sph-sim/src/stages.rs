@@ -288,8 +288,20 @@ impl Stage for NonPressureForces {
     }
 }
 
-/// Chooses the step size from the predicted speeds and the solvers' bounds.
+/// Chooses the step size from the predicted speeds and the solvers' bounds (MODEL.md section 7)
+/// and, for iterative pressure solvers, from their iteration count: the step shrinks by 20%
+/// after a step that needed more than [`TimeStepSelection::MAX_ITERATIONS`] iterations and
+/// grows by at most 10% per step otherwise (as the iteration-steered CFL of SPlisHSPlasH), since
+/// a step that compresses the fluid by much more than the tolerance costs many iterations and
+/// makes the correction violent.
 pub struct TimeStepSelection;
+
+impl TimeStepSelection {
+    /// Pressure iterations above which the next step shrinks.
+    pub const MAX_ITERATIONS: usize = 20;
+    /// Pressure iterations below which the next step may grow.
+    pub const MIN_ITERATIONS: usize = 5;
+}
 
 impl Stage for TimeStepSelection {
     fn name(&self) -> &'static str {
@@ -307,9 +319,23 @@ impl Stage for TimeStepSelection {
             world.pressure.max_time_step(r),
             world.viscosity.as_ref().and_then(|v| v.max_time_step(f, r)),
         ];
+        let steer = match world.time_stepping {
+            sph_solvers::TimeStepping::Adaptive { .. } if world.step > 1 => {
+                let it = world.last_pressure_iterations;
+                if it > Self::MAX_ITERATIONS {
+                    Some(0.8 * dt_prev)
+                } else if it < Self::MIN_ITERATIONS {
+                    Some(1.1 * dt_prev)
+                } else {
+                    Some(dt_prev)
+                }
+            }
+            sph_solvers::TimeStepping::Adaptive { .. } => Some(dt_prev),
+            _ => None,
+        };
         world.dt = world
             .time_stepping
-            .select(v_max, r, bounds)
+            .select(v_max, r, bounds.into_iter().chain([steer]))
             .map_err(|source| SimError::Solver {
                 step: world.step,
                 time: world.time as f64,

@@ -41,6 +41,9 @@ pub struct World {
     pub step: u64,
     /// Current step size (s): the previous step's until the time-step stage chooses anew.
     pub dt: Real,
+    /// Iterations of the constant-density solve in the previous step (steers the adaptive step
+    /// of iterative solvers).
+    pub last_pressure_iterations: usize,
 }
 
 impl World {
