@@ -4,6 +4,8 @@
 //! particles in structure-of-arrays storage, boxed solvers, and a [`Pipeline`] of [`Stage`]s
 //! assembled from what the scene needs. See `ARCHITECTURE.md` for the data flow of one step.
 #![warn(missing_docs)]
+// `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#![allow(clippy::unnecessary_cast)]
 
 mod builder;
 mod error;

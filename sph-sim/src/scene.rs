@@ -10,7 +10,8 @@ use crate::SceneError;
 pub type Vec3 = [Real; 3];
 
 /// A complete scene. Every field except `name`, `particle_radius`, `materials`, `fluids` and
-/// `end_time` has a default; [`Scene::validate`] checks the values.
+/// `end_time` has a default; [`crate::Simulation::new`] and [`crate::SceneBuilder::build`] check
+/// the values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {

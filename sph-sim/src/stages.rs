@@ -145,7 +145,7 @@ impl Stage for NeighborSearch {
         let h = world.neighborhood.support_radius;
         let step = world.step;
         let nerr = |source| SimError::Neighbors { step, source };
-        if self.reorder_interval > 0 && (step - 1) % self.reorder_interval as u64 == 0 {
+        if self.reorder_interval > 0 && (step - 1).is_multiple_of(self.reorder_interval as u64) {
             let perm = morton_permutation(&world.fluid.position, h);
             world.fluid.permute(&perm);
             world.pressure.reorder(&perm);

@@ -12,9 +12,19 @@ const G: Real = 9.81;
 
 fn reference() -> Vec<(Real, Real)> {
     let candidates = [
-        std::env::var("SPH_SHARED_DIR").map(|d| format!("{d}/data/martin_moyce_1952_n2_2.csv")).unwrap_or_default(),
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/martin_moyce_1952_n2_2.csv").to_string(),
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/martin_moyce_1952_n2_2.csv").to_string(),
+        std::env::var("SPH_SHARED_DIR")
+            .map(|d| format!("{d}/data/martin_moyce_1952_n2_2.csv"))
+            .unwrap_or_default(),
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../shared/data/martin_moyce_1952_n2_2.csv"
+        )
+        .to_string(),
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/data/martin_moyce_1952_n2_2.csv"
+        )
+        .to_string(),
     ];
     let path = candidates
         .iter()
@@ -23,7 +33,10 @@ fn reference() -> Vec<(Real, Real)> {
     let table = sph_io::read_csv(path).expect("reference data");
     let t = table.column("T").expect("column T");
     let z = table.column("Z_over_a").expect("column Z_over_a");
-    t.iter().zip(z).map(|(&t, &z)| (t as Real, z as Real)).collect()
+    t.iter()
+        .zip(z)
+        .map(|(&t, &z)| (t as Real, z as Real))
+        .collect()
 }
 
 /// Front position history `(T, Z/a)` of the run.
@@ -55,7 +68,9 @@ fn front_history(per_a: usize, t_max: Real) -> Vec<(Real, Real)> {
 }
 
 fn interpolate(history: &[(Real, Real)], t: Real) -> Real {
-    let k = history.partition_point(|&(ht, _)| ht < t).clamp(1, history.len() - 1);
+    let k = history
+        .partition_point(|&(ht, _)| ht < t)
+        .clamp(1, history.len() - 1);
     let (t0, z0) = history[k - 1];
     let (t1, z1) = history[k];
     z0 + (z1 - z0) * (t - t0) / (t1 - t0)
@@ -64,13 +79,23 @@ fn interpolate(history: &[(Real, Real)], t: Real) -> Real {
 #[test]
 fn dam_break_front_follows_martin_moyce() {
     let data = reference();
-    let per_a = std::env::var("MM_RES").ok().and_then(|s| s.parse().ok()).unwrap_or(20);
+    let per_a = std::env::var("MM_RES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
     let history = front_history(per_a, 3.6);
     for t in [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8] {
         println!("early T = {t}: Z/a = {:.3}", interpolate(&history, t));
     }
-    let window: Vec<_> = data.iter().filter(|&&(t, _)| (0.8..=3.5).contains(&t)).collect();
-    assert!(window.len() >= 4, "reference points in the window: {}", window.len());
+    let window: Vec<_> = data
+        .iter()
+        .filter(|&&(t, _)| (0.8..=3.5).contains(&t))
+        .collect();
+    assert!(
+        window.len() >= 4,
+        "reference points in the window: {}",
+        window.len()
+    );
     let mut sq = 0.0;
     for &&(t, z_ref) in &window {
         let z = interpolate(&history, t);

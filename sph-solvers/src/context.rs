@@ -21,7 +21,7 @@ impl<'a> StepContext<'a> {
     /// have no boundary lists at all).
     #[inline(always)]
     pub fn with_boundary(&self) -> bool {
-        !self.boundary.is_empty() && self.neighborhood.boundary.len() > 0
+        !self.boundary.is_empty() && !self.neighborhood.boundary.is_empty()
     }
 
     /// Calls `f(b, w_ib, grad W_ib)` for every boundary neighbour `b` of fluid particle `i`.

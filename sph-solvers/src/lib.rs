@@ -5,6 +5,8 @@
 //! inside them every neighbour loop reads kernel values precomputed per pair in the
 //! [`Neighborhood`], so the hot loops are monomorphic and inline.
 #![warn(missing_docs)]
+// `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#![allow(clippy::unnecessary_cast)]
 
 mod context;
 mod density;

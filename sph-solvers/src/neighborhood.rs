@@ -41,8 +41,7 @@ impl PairKernel {
                 let first = block * CHUNK;
                 let last = ((block + 1) * CHUNK).min(lists.len());
                 let base = lists.offsets()[first] as usize;
-                for i in first..last {
-                    let xi = queries[i];
+                for (i, &xi) in queries.iter().enumerate().take(last).skip(first) {
                     for (k, &j) in lists.range(i).zip(lists.neighbors(i)) {
                         let x = periodicity.separation(xi, targets[j as usize]);
                         let (wv, gv) = kernel.value_and_gradient(x);
