@@ -58,7 +58,10 @@ fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_mult
         "{}",
         min(&nn)
     );
-    if exact_multiple && b.len() > 1 {
+    if exact_multiple && layers > 1 {
+        // Every particle has a lattice neighbour one spacing away in the next layer. (A single
+        // layer can leave a face of one particle, a one-cell box with walls on opposite faces
+        // only, whose nearest neighbour lies across the fluid region.)
         assert!(max(&nn) < spacing * (1.0 + tol(1.0e-6)), "{}", max(&nn));
     }
     // Coverage: every point of each face with a wall (and of the face's edges) lies within

@@ -794,18 +794,12 @@ fn reads_every_scalar_type_and_skips_other_elements() {
 }
 
 #[test]
-fn a_100k_particle_frame_is_written_quickly() {
+fn a_100k_particle_frame_round_trips() {
+    // Speed is measured by examples/ply_timing.rs, not asserted here.
     let dir = TempDir::new("ply_100k");
     let path = dir.join("frame.ply");
     let p = Particles::new(100_000);
-    let start = std::time::Instant::now();
     p.write(&path).unwrap();
-    let elapsed = start.elapsed();
-    // Milliseconds in practice (see examples/ply_timing.rs); generous for a loaded CI box.
-    assert!(
-        elapsed.as_secs_f64() < 2.0,
-        "writing 100k particles took {elapsed:?}"
-    );
     assert_eq!(read_ply(&path).unwrap().vertex_count, 100_000);
 }
 

@@ -27,7 +27,9 @@ use crate::scene::{
 ///     frames += 1;
 ///     Ok(())
 /// })?;
-/// assert!(sim.time() >= 0.05 && frames >= 2);
+/// // Adaptive steps land on the frame times and on the end time.
+/// assert!((sim.time() - 0.05).abs() < 1e-12);
+/// assert_eq!(frames, 2); // t = 0 and t = 1/30 s
 /// # Ok::<(), sph_sim::SimError>(())
 /// ```
 #[derive(Debug, Clone)]

@@ -478,7 +478,11 @@ impl Scene {
                 if let Boundary::Mesh { path: p, .. } = b {
                     let candidate = std::path::Path::new(p.as_str());
                     if candidate.is_relative() {
-                        *p = dir.join(candidate).display().to_string();
+                        let joined = dir.join(candidate);
+                        // Absolute, so that the resolved scene written next to the output
+                        // still finds the mesh.
+                        let resolved = std::path::absolute(&joined).unwrap_or(joined);
+                        *p = resolved.display().to_string();
                     }
                 }
             }
@@ -580,6 +584,11 @@ fn json_error(origin: &str, e: sph_io::IoError) -> SceneError {
                 json_path
             },
             reason,
+        },
+        sph_io::IoError::Io { action, error, .. } => SceneError {
+            origin: origin.to_string(),
+            path: ".".into(),
+            reason: format!("cannot {action}: {error}"),
         },
         other => SceneError {
             origin: origin.to_string(),

@@ -517,6 +517,13 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         for range in lattice_ranges {
             boundary.volume[range].iter_mut().for_each(|v| *v = cell);
         }
+        // Static for the whole run: sort once along a Morton curve for memory locality.
+        let perm = sph_neighbors::morton_permutation(&boundary.position, h);
+        let gather = |v: &mut Vec<Vector>| *v = perm.iter().map(|&k| v[k as usize]).collect();
+        gather(&mut boundary.position);
+        gather(&mut boundary.normal);
+        gather(&mut boundary.velocity);
+        boundary.volume = perm.iter().map(|&k| boundary.volume[k as usize]).collect();
     }
 
     // Domain the fluid must stay in.

@@ -65,6 +65,7 @@ impl Simulation {
             step: 0,
             dt: built.initial_dt,
             last_pressure_iterations: 0,
+            next_stop: None,
         };
         let mut pipeline = Pipeline::new();
         pipeline.push(Box::new(NeighborSearch::new(
@@ -74,7 +75,7 @@ impl Simulation {
         pipeline.push(Box::new(DensitySummation));
         pipeline.push(Box::new(PressureStart::new(world.pressure.name())));
         pipeline.push(Box::new(NonPressureForces));
-        pipeline.push(Box::new(TimeStepSelection));
+        pipeline.push(Box::new(TimeStepSelection::default()));
         pipeline.push(Box::new(VelocityPrediction));
         pipeline.push(Box::new(PressureSolve));
         pipeline.push(Box::new(Advection));
@@ -129,7 +130,10 @@ impl Simulation {
             self.next_frame = 1;
         }
         while self.world.time < end_time - tolerance {
-            self.step()?;
+            self.world.next_stop = Some(end_time.min(self.next_frame as Real * frame_dt));
+            let result = self.step().map(|_| ());
+            self.world.next_stop = None;
+            result?;
             summary.add(&self.last);
             observer.on_step(self, &self.last)?;
             while self.world.time >= self.next_frame as Real * frame_dt - tolerance {

@@ -294,7 +294,11 @@ impl Stage for NonPressureForces {
 /// grows by at most 10% per step otherwise (as the iteration-steered CFL of SPlisHSPlasH), since
 /// a step that compresses the fluid by much more than the tolerance costs many iterations and
 /// makes the correction violent.
-pub struct TimeStepSelection;
+#[derive(Default)]
+pub struct TimeStepSelection {
+    /// The step chosen last, before it was shortened to land on a frame.
+    chosen: Real,
+}
 
 impl TimeStepSelection {
     /// Pressure iterations above which the next step shrinks.
@@ -310,7 +314,11 @@ impl Stage for TimeStepSelection {
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
         let f = &world.fluid;
-        let dt_prev = world.dt;
+        let dt_prev = if self.chosen > 0.0 {
+            self.chosen
+        } else {
+            world.dt
+        };
         let v_max = parallel::max_of(f.len(), |i| {
             (f.velocity[i] + dt_prev * f.acceleration[i]).length()
         });
@@ -341,6 +349,20 @@ impl Stage for TimeStepSelection {
                 time: world.time as f64,
                 source,
             })?;
+        self.chosen = world.dt;
+        // Land on the next frame or the end of the run rather than step past it (adaptive
+        // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
+        // into the step before, so no sliver steps arise.
+        if let (sph_solvers::TimeStepping::Adaptive { .. }, Some(stop)) =
+            (world.time_stepping, world.next_stop)
+        {
+            let remaining = stop - world.time;
+            if remaining > 0.0 && remaining < 1.01 * world.dt {
+                world.dt = remaining;
+            } else if remaining > 0.0 && remaining < 2.0 * world.dt {
+                world.dt = 0.5 * remaining;
+            }
+        }
         stats.dt = world.dt;
         Ok(())
     }

@@ -41,6 +41,9 @@ pub struct World {
     pub step: u64,
     /// Current step size (s): the previous step's until the time-step stage chooses anew.
     pub dt: Real,
+    /// Time the current step must not pass (the next frame or the end of the run), if any;
+    /// the adaptive step is shortened to land on it.
+    pub next_stop: Option<Real>,
     /// Iterations of the constant-density solve in the previous step (steers the adaptive step
     /// of iterative solvers).
     pub last_pressure_iterations: usize,

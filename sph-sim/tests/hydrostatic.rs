@@ -32,9 +32,6 @@ fn run(pressure: PressureConfig, end_time: Real) -> Outcome {
     scene.pressure = pressure;
     scene.materials[0].viscosity = 0.01;
     scene.gravity_ramp = 0.3;
-    if let Ok(c) = std::env::var("HY_CORR") {
-        scene.boundary_correction = c.parse().unwrap();
-    }
     scene.periodic = Some(PeriodicDomain {
         min: [0.0; 3],
         max: [0.2, 1.0, 0.2],

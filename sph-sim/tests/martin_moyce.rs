@@ -42,13 +42,7 @@ fn reference() -> Vec<(Real, Real)> {
 /// Front position history `(T, Z/a)` of the run.
 fn front_history(per_a: usize, t_max: Real) -> Vec<(Real, Real)> {
     let a = MARTIN_MOYCE_A;
-    let mut scene = martin_moyce(per_a, 6);
-    if let Ok(c) = std::env::var("MM_CORR") {
-        scene.boundary_correction = c.parse().unwrap();
-    }
-    if std::env::var("MM_WCSPH").is_ok() {
-        scene = scene.with_pressure_solver("wcsph").unwrap();
-    }
+    let scene = martin_moyce(per_a, 6);
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let scale = (2.0 * G / a).sqrt();
     let mut history = vec![(0.0, 1.0)];
@@ -105,7 +99,17 @@ fn dam_break_front_follows_martin_moyce() {
     let rms = (sq / window.len() as Real).sqrt();
     println!("RMS of Z/a over T in [0.8, 3.5]: {rms:.4}");
     assert!(rms <= 0.15, "RMS {rms}");
-    // Shallow-water (Ritter) bound on the front speed, over intervals of 0.2 in T.
+}
+
+/// The front never outruns the shallow-water (Ritter) bound `dZ/dT <= 2`, over intervals of 0.2
+/// in `T`, and it does advance.
+#[test]
+fn dam_break_front_respects_the_ritter_bound() {
+    let history = front_history(20, 3.6);
+    assert!(
+        interpolate(&history, 3.5) > 3.0,
+        "the front did not advance"
+    );
     let mut t = 0.4;
     while t + 0.2 <= 3.5 {
         let speed = (interpolate(&history, t + 0.2) - interpolate(&history, t)) / 0.2;
