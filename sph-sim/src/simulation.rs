@@ -5,8 +5,9 @@ use sph_solvers::{FluidParticles, Neighborhood};
 
 use crate::scene::Scene;
 use crate::stages::{
-    Advection, BoundaryCorrection, DensitySummation, NeighborSearch, NonPressureForces, Pipeline,
-    PressureSolve, PressureStart, StabilityCheck, TimeStepSelection, VelocityPrediction,
+    Advection, BoundaryCorrection, DensitySummation, KernelEvaluation, NeighborSearch,
+    NonPressureForces, Pipeline, PressureSolve, PressureStart, StabilityCheck, TimeStepSelection,
+    VelocityPrediction,
 };
 use crate::{RunSummary, SimError, StepStats, World};
 
@@ -68,10 +69,8 @@ impl Simulation {
             next_stop: None,
         };
         let mut pipeline = Pipeline::new();
-        pipeline.push(Box::new(NeighborSearch::new(
-            scene.kernel,
-            scene.reorder_interval,
-        )));
+        pipeline.push(Box::new(NeighborSearch::new(scene.reorder_interval)));
+        pipeline.push(Box::new(KernelEvaluation::new(scene.kernel)));
         pipeline.push(Box::new(DensitySummation));
         pipeline.push(Box::new(PressureStart::new(world.pressure.name())));
         pipeline.push(Box::new(NonPressureForces));

@@ -101,20 +101,18 @@ impl Pipeline {
     }
 }
 
-/// Rebuilds the fluid grid, finds fluid-fluid and fluid-boundary neighbours, evaluates the kernel
-/// on every pair, and every `reorder_interval` steps sorts the particles along a Morton curve.
+/// Rebuilds the fluid grid and finds fluid-fluid and fluid-boundary neighbours; every
+/// `reorder_interval` steps it first sorts the particles along a Morton curve.
 pub struct NeighborSearch {
-    kernel: KernelChoice,
     reorder_interval: u32,
     fluid_grid: Option<CompactHashGrid>,
     boundary_grid: Option<CompactHashGrid>,
 }
 
 impl NeighborSearch {
-    /// A search for the given kernel; `reorder_interval = 0` never reorders.
-    pub fn new(kernel: KernelChoice, reorder_interval: u32) -> Self {
+    /// A search; `reorder_interval = 0` never reorders.
+    pub fn new(reorder_interval: u32) -> Self {
         Self {
-            kernel,
             reorder_interval,
             fluid_grid: None,
             boundary_grid: None,
@@ -179,6 +177,31 @@ impl Stage for NeighborSearch {
                 )
                 .map_err(nerr)?;
         }
+        Ok(())
+    }
+}
+
+/// Evaluates the kernel value and gradient on every fluid-fluid and fluid-boundary pair of the
+/// step's neighbour lists: the one place where the kernel is monomorphised; every later stage
+/// reads the per-pair cache.
+pub struct KernelEvaluation {
+    kernel: KernelChoice,
+}
+
+impl KernelEvaluation {
+    /// Evaluation of the given kernel.
+    pub fn new(kernel: KernelChoice) -> Self {
+        Self { kernel }
+    }
+}
+
+impl Stage for KernelEvaluation {
+    fn name(&self) -> &'static str {
+        "kernel"
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        let h = world.neighborhood.support_radius;
         self.kernel.visit(
             h,
             EvaluateKernel {

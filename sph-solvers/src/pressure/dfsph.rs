@@ -57,6 +57,10 @@ impl Default for DfsphParams {
     }
 }
 
+/// Weight of the boundary in the pressure force and in the constrained density rate: the
+/// boundary pressure is mirrored from the fluid particle, `p_b = p_i`.
+const MIRROR: Real = 2.0;
+
 /// The DFSPH pressure solver (MODEL.md section 6).
 ///
 /// Coefficients `kappa_i` are kept in physical units (`kappa_i = p_i / rho_i`), so warm starts
@@ -65,7 +69,7 @@ impl Default for DfsphParams {
 #[derive(Debug, Clone)]
 pub struct Dfsph {
     params: DfsphParams,
-    /// `rho_i / ((F + 2G).(F + G) + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
+    /// `rho_i / (|F + 2G|^2 + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
     /// `F = sum_j m_j grad W_ij` and `G = sum_b psi_b grad W_ib`.
     alpha: Vec<Real>,
     /// Total `kappa` of the last constant-density solve (warm start).
@@ -82,9 +86,9 @@ pub struct Dfsph {
     residual: Vec<Real>,
     /// `F + 2G`: the push of a particle's own pressure (mirrored boundary).
     grad_sum: Vec<Vector>,
-    /// `sum_b psi_b grad W_ib`.
+    /// `2 sum_b psi_b grad W_ib` (mirrored boundary, see `prepare`).
     boundary_grad: Vec<Vector>,
-    /// `sum_b psi_b v_b . grad W_ib` (moving walls).
+    /// `2 sum_b psi_b v_b . grad W_ib` (moving walls).
     boundary_flux: Vec<Real>,
     /// Whether the particle takes part in the divergence-free solve.
     divergence_active: Vec<bool>,
@@ -205,26 +209,29 @@ impl Dfsph {
                     b_flux += pg.dot(wall_velocity[b]);
                 });
                 // Boundary pressure is mirrored from the fluid particle (p_b = p_i, rho_b =
-                // rho_i, MODEL.md section 5), which doubles the boundary term of the velocity
-                // update: dv_i = -dt k_i (F + 2G) - dt sum_j m_j k_j grad W_ij, with F = sum_j
-                // m_j grad W_ij and G = sum_b psi_b grad W_ib, while the density rate sees
-                // F + G. (With a single boundary term a wall particle of a lattice wall, where
-                // F + G vanishes, could only hold its neighbours up by its own pressure
-                // growing without bound: measured, three times the hydrostatic pressure in a
-                // tank's corners.) The diagonal of the density response is then
-                // (F + 2G).(F + G) + sum_j |m_j grad W_ij|^2, with the boundary terms of the
-                // squared sum included as MODEL.md asks.
-                let push = sum + 2.0 * b_sum;
-                let denom = push.dot(sum + b_sum).max(0.0) + sum_sq;
-                let sum = push;
+                // rho_i, MODEL.md section 5), which doubles the boundary term of the pressure
+                // force: dv_i = -dt k_i (F + 2G) - dt sum_j m_j k_j grad W_ij, with F = sum_j
+                // m_j grad W_ij and G = sum_b psi_b grad W_ib. (With the single Akinci term a
+                // particle of the first layer over a lattice wall, where F + G vanishes, can
+                // hold the fluid above only by its own pressure growing: measured, 1.8 times
+                // the hydrostatic pressure along walls and 3 times in corners.) The density
+                // rate the solvers constrain counts the boundary with the same factor, so that
+                // the velocity update is the adjoint of the constraint: the correction is then
+                // an orthogonal projection and cannot add kinetic energy (with the plain rate
+                // it is oblique, and a closed tank at rest heats up to metres per second). At
+                // rest both rates vanish and the solution is the mirrored hydrostatic
+                // pressure. The diagonal is |F + 2G|^2 + sum_j |m_j grad W_ij|^2 (+ the
+                // boundary terms of the squared sum, as MODEL.md asks).
+                let push = sum + MIRROR * b_sum;
+                let denom = push.length_squared() + sum_sq;
                 *alpha = if denom > Real::MIN_POSITIVE {
                     rho[i] / denom
                 } else {
                     0.0
                 };
-                *gsum = sum;
-                *gb = b_sum;
-                *flux = b_flux;
+                *gsum = push;
+                *gb = MIRROR * b_sum;
+                *flux = MIRROR * b_flux;
                 let count = nb.fluid.count(i)
                     + if ctx.with_boundary() {
                         nb.boundary.count(i)
