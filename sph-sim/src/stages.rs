@@ -11,6 +11,15 @@ use sph_solvers::{Neighborhood, StepContext, compute_density, parallel};
 
 use crate::{InstabilityError, SimError, StepStats, World};
 
+/// Wraps a solver error with the step and time it happened at.
+fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> SimError {
+    move |source| SimError::Solver {
+        step,
+        time: time as f64,
+        source,
+    }
+}
+
 /// One stage of the time step.
 pub trait Stage: Send {
     /// Name, used for timing reports and to address the stage in the pipeline.
@@ -271,11 +280,7 @@ impl Stage for PressureStart {
         let report = world
             .pressure
             .correct_divergence(&mut world.fluid, &ctx)
-            .map_err(|source| SimError::Solver {
-                step: world.step,
-                time: world.time as f64,
-                source,
-            })?;
+            .map_err(solver_failed(world.step, world.time))?;
         stats.divergence_iterations = report.iterations;
         stats.divergence_solver_error = report.error;
         Ok(())
@@ -301,11 +306,7 @@ impl Stage for NonPressureForces {
                 dt: world.dt,
             };
             visc.add_acceleration(&mut world.fluid, &ctx)
-                .map_err(|source| SimError::Solver {
-                    step: world.step,
-                    time: world.time as f64,
-                    source,
-                })?;
+                .map_err(solver_failed(world.step, world.time))?;
         }
         Ok(())
     }
@@ -367,11 +368,7 @@ impl Stage for TimeStepSelection {
         world.dt = world
             .time_stepping
             .select(v_max, r, bounds.into_iter().chain([steer]))
-            .map_err(|source| SimError::Solver {
-                step: world.step,
-                time: world.time as f64,
-                source,
-            })?;
+            .map_err(solver_failed(world.step, world.time))?;
         self.chosen = world.dt;
         // Land on the next frame or the end of the run rather than step past it (adaptive
         // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
@@ -417,11 +414,7 @@ impl Stage for VelocityPrediction {
                 dt,
             };
             visc.correct_velocity(&mut world.fluid, &ctx)
-                .map_err(|source| SimError::Solver {
-                    step: world.step,
-                    time: world.time as f64,
-                    source,
-                })?;
+                .map_err(solver_failed(world.step, world.time))?;
         }
         Ok(())
     }
@@ -445,11 +438,7 @@ impl Stage for PressureSolve {
         let report = world
             .pressure
             .correct_density(&mut world.fluid, &ctx)
-            .map_err(|source| SimError::Solver {
-                step: world.step,
-                time: world.time as f64,
-                source,
-            })?;
+            .map_err(solver_failed(world.step, world.time))?;
         stats.pressure_iterations = report.iterations;
         stats.pressure_solver_error = report.error;
         stats.boundary_force = world.pressure.boundary_force();

@@ -1,5 +1,6 @@
 //! Errors of the solvers.
 
+use sph_kernels::math::Real;
 use thiserror::Error;
 
 /// What can go wrong inside a solver on valid input: the simulation went unstable or left the
@@ -44,4 +45,17 @@ pub enum SolverError {
         /// Why it is rejected.
         reason: &'static str,
     },
+}
+
+/// `Ok` for a positive finite parameter, else [`SolverError::InvalidParameter`].
+pub(crate) fn require_positive(name: &'static str, value: Real) -> Result<(), SolverError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidParameter {
+            name,
+            value: value as f64,
+            reason: "must be positive and finite",
+        })
+    }
 }

@@ -27,17 +27,7 @@ pub enum TimeStepping {
 impl TimeStepping {
     /// Checks the parameters.
     pub fn validate(&self) -> Result<(), SolverError> {
-        let positive = |name, value: Real| {
-            if value > 0.0 && value.is_finite() {
-                Ok(())
-            } else {
-                Err(SolverError::InvalidParameter {
-                    name,
-                    value: value as f64,
-                    reason: "must be positive and finite",
-                })
-            }
-        };
+        let positive = crate::error::require_positive;
         match *self {
             TimeStepping::Fixed { dt } => positive("dt", dt),
             TimeStepping::Adaptive { cfl, min, max } => {

@@ -98,17 +98,7 @@ pub struct Dfsph {
 impl Dfsph {
     /// A solver with the given parameters.
     pub fn new(params: DfsphParams) -> Result<Self, SolverError> {
-        let check = |name, value: Real| {
-            if value > 0.0 && value.is_finite() {
-                Ok(())
-            } else {
-                Err(SolverError::InvalidParameter {
-                    name,
-                    value: value as f64,
-                    reason: "must be positive and finite",
-                })
-            }
-        };
+        let check = crate::error::require_positive;
         check("density_tolerance", params.density_tolerance)?;
         check("divergence_tolerance", params.divergence_tolerance)?;
         if params.max_density_iterations < params.min_density_iterations.max(1) {

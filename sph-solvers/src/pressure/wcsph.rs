@@ -41,17 +41,7 @@ pub struct Wcsph {
 impl Wcsph {
     /// A solver with the given parameters.
     pub fn new(params: WcsphParams) -> Result<Self, SolverError> {
-        let positive = |name, value: Real| {
-            if value > 0.0 && value.is_finite() {
-                Ok(())
-            } else {
-                Err(SolverError::InvalidParameter {
-                    name,
-                    value: value as f64,
-                    reason: "must be positive and finite",
-                })
-            }
-        };
+        let positive = crate::error::require_positive;
         positive("speed_of_sound", params.speed_of_sound)?;
         positive("exponent", params.exponent)?;
         positive("acoustic_cfl", params.acoustic_cfl)?;
