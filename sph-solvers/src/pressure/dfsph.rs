@@ -4,7 +4,7 @@ use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector, consts::PI};
 
 use super::{PressureSolver, SolveReport, boundary_force, check_finite, fit, gather};
-use crate::parallel::{CHUNK, deterministic_sum};
+use crate::parallel::{CHUNK, deterministic_sum, split_pairs_by_blocks};
 use crate::{FluidParticles, SolverError, StepContext};
 
 /// Parameters of [`Dfsph`].
@@ -90,6 +90,9 @@ pub struct Dfsph {
     boundary_grad: Vec<Vector>,
     /// `2 sum_b psi_b v_b . grad W_ib` (moving walls).
     boundary_flux: Vec<Real>,
+    /// `m_j grad W_ij` on every fluid pair of the step, aligned with the neighbour lists: the
+    /// iterations read it instead of the kernel gradient and the neighbour's mass.
+    mass_gradient: Vec<Vector>,
     /// Whether the particle takes part in the divergence-free solve.
     divergence_active: Vec<bool>,
     boundary_force: Vector,
@@ -142,6 +145,7 @@ impl Dfsph {
             boundary_grad: Vec::new(),
             boundary_flux: Vec::new(),
             divergence_active: Vec::new(),
+            mass_gradient: Vec::new(),
             boundary_force: Vector::ZERO,
         })
     }
@@ -159,6 +163,22 @@ impl Dfsph {
     /// Per-step setup: boundary sums, `alpha`, and which particles join the divergence solve.
     fn prepare(&mut self, fluid: &FluidParticles, ctx: &StepContext) {
         let n = fluid.len();
+        {
+            let lists = &ctx.neighborhood.fluid;
+            let grad = &ctx.neighborhood.fluid_kernel.grad;
+            let (mass, indices, offsets) = (&fluid.mass, lists.indices(), lists.offsets());
+            self.mass_gradient.resize(lists.pair_count(), Vector::ZERO);
+            split_pairs_by_blocks(&mut self.mass_gradient, offsets)
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(block, out)| {
+                    let start = offsets[block * CHUNK] as usize;
+                    let end = start + out.len();
+                    for (k, mg) in (start..end).zip(out.iter_mut()) {
+                        *mg = mass[indices[k] as usize] * grad[k];
+                    }
+                });
+        }
         fit(&mut self.alpha, n);
         fit(&mut self.kappa, n);
         fit(&mut self.kappa_v, n);
@@ -174,6 +194,7 @@ impl Dfsph {
         let (mass, rest, rho) = (&fluid.mass, &fluid.rest_density, &fluid.density);
         let (volume, wall_velocity) = (&ctx.boundary.volume, &ctx.boundary.velocity);
         let nb = ctx.neighborhood;
+        let mgrad = &self.mass_gradient;
         self.alpha
             .par_iter_mut()
             .zip(self.grad_sum.par_iter_mut())
@@ -185,8 +206,7 @@ impl Dfsph {
             .for_each(|(i, ((((alpha, gsum), gb), flux), active))| {
                 let mut sum = Vector::ZERO;
                 let mut sum_sq = 0.0;
-                ctx.for_fluid(i, |j, _, g| {
-                    let mg = mass[j] * g;
+                mgrad[nb.fluid.range(i)].iter().for_each(|&mg| {
                     sum += mg;
                     sum_sq += mg.length_squared();
                 });
@@ -235,21 +255,25 @@ impl Dfsph {
 
     /// `Drho_i/Dt = sum_j m_j (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib`.
     #[inline(always)]
-    fn density_rate(
-        &self,
-        i: usize,
-        velocity: &[Vector],
-        mass: &[Real],
-        ctx: &StepContext,
-    ) -> Real {
+    fn density_rate(&self, i: usize, velocity: &[Vector], ctx: &StepContext) -> Real {
         let vi = velocity[i];
+        let (neighbors, mass_gradient) = self.fluid_pairs(i, ctx);
         let mut s = 0.0;
-        ctx.for_fluid(i, |j, _, g| s += mass[j] * (vi - velocity[j]).dot(g));
+        for (&j, &mg) in neighbors.iter().zip(mass_gradient) {
+            s += (vi - velocity[j as usize]).dot(mg);
+        }
         s + vi.dot(self.boundary_grad[i]) - self.boundary_flux[i]
     }
 
+    /// The fluid neighbours of `i` and their `m_j grad W_ij`.
+    #[inline(always)]
+    fn fluid_pairs<'s>(&'s self, i: usize, ctx: &'s StepContext) -> (&'s [u32], &'s [Vector]) {
+        let lists = &ctx.neighborhood.fluid;
+        (lists.neighbors(i), &self.mass_gradient[lists.range(i)])
+    }
+
     /// `v_i -= dt (k_i sum_grad_i + sum_j m_j k_j grad W_ij)` with `k = kappa / rho`.
-    fn apply(&self, velocity: &mut [Vector], mass: &[Real], k: &[Real], ctx: &StepContext) {
+    fn apply(&self, velocity: &mut [Vector], k: &[Real], ctx: &StepContext) {
         let dt = ctx.dt;
         let gsum = &self.grad_sum;
         velocity
@@ -258,7 +282,10 @@ impl Dfsph {
             .enumerate()
             .for_each(|(i, v)| {
                 let mut dv = k[i] * gsum[i];
-                ctx.for_fluid(i, |j, _, g| dv += (mass[j] * k[j]) * g);
+                let (neighbors, mass_gradient) = self.fluid_pairs(i, ctx);
+                for (&j, &mg) in neighbors.iter().zip(mass_gradient) {
+                    dv += k[j as usize] * mg;
+                }
                 *v -= dt * dv;
             });
     }
@@ -318,7 +345,7 @@ impl Dfsph {
                 .zip(k.par_iter())
                 .zip(fluid.density.par_iter())
                 .for_each(|((kappa, k), rho)| *kappa += k * rho);
-            self.apply(&mut fluid.velocity, &fluid.mass, k, ctx);
+            self.apply(&mut fluid.velocity, k, ctx);
             iterations += 1;
         }
     }
@@ -354,7 +381,7 @@ impl PressureSolver for Dfsph {
         applied.clear();
         applied.resize(n, 0.0);
         if self.params.warm_start {
-            let (velocity, mass, rho) = (&fluid.velocity, &fluid.mass, &fluid.density);
+            let (velocity, rho) = (&fluid.velocity, &fluid.density);
             let this = &*self;
             k.par_iter_mut()
                 .zip(applied.par_iter_mut())
@@ -362,12 +389,12 @@ impl PressureSolver for Dfsph {
                 .with_min_len(CHUNK)
                 .enumerate()
                 .for_each(|(i, ((k, a), kv))| {
-                    let compressing = this.divergence_active[i]
-                        && this.density_rate(i, velocity, mass, ctx) > 0.0;
+                    let compressing =
+                        this.divergence_active[i] && this.density_rate(i, velocity, ctx) > 0.0;
                     *a = if compressing { 0.5 * kv } else { 0.0 };
                     *k = *a / rho[i];
                 });
-            self.apply(&mut fluid.velocity, &fluid.mass, &k, ctx);
+            self.apply(&mut fluid.velocity, &k, ctx);
         }
         kappa_v.iter_mut().for_each(|kv| *kv = 0.0);
         let (iterations, error) = self.iterate(
@@ -379,9 +406,7 @@ impl PressureSolver for Dfsph {
             self.params.divergence_tolerance / dt,
             self.params.min_divergence_iterations,
             self.params.max_divergence_iterations,
-            |this, i, f| {
-                this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, &f.mass, ctx))
-            },
+            |this, i, f| this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, ctx)),
         );
         applied
             .par_iter_mut()
@@ -414,12 +439,7 @@ impl PressureSolver for Dfsph {
         applied.clear();
         applied.resize(n, 0.0);
         if self.params.warm_start {
-            let (velocity, mass, rho, rest) = (
-                &fluid.velocity,
-                &fluid.mass,
-                &fluid.density,
-                &fluid.rest_density,
-            );
+            let (velocity, rho, rest) = (&fluid.velocity, &fluid.density, &fluid.rest_density);
             let this = &*self;
             k.par_iter_mut()
                 .zip(applied.par_iter_mut())
@@ -427,11 +447,11 @@ impl PressureSolver for Dfsph {
                 .with_min_len(CHUNK)
                 .enumerate()
                 .for_each(|(i, ((k, a), kappa))| {
-                    let predicted = rho[i] + dt * this.density_rate(i, velocity, mass, ctx);
+                    let predicted = rho[i] + dt * this.density_rate(i, velocity, ctx);
                     *a = if predicted > rest[i] { *kappa } else { 0.0 };
                     *k = *a / rho[i];
                 });
-            self.apply(&mut fluid.velocity, &fluid.mass, &k, ctx);
+            self.apply(&mut fluid.velocity, &k, ctx);
         }
         kappa.iter_mut().for_each(|kv| *kv = 0.0);
         let (iterations, error) = self.iterate(
@@ -444,7 +464,7 @@ impl PressureSolver for Dfsph {
             self.params.min_density_iterations,
             self.params.max_density_iterations,
             |this, i, f| {
-                let rate = this.density_rate(i, &f.velocity, &f.mass, ctx);
+                let rate = this.density_rate(i, &f.velocity, ctx);
                 Some(f.density[i] + dt * rate - f.rest_density[i])
             },
         );
