@@ -324,7 +324,7 @@ fn default_true() -> bool {
     true
 }
 fn default_relaxation() -> Real {
-    0.5
+    0.7
 }
 fn default_exponent() -> Real {
     7.0

@@ -34,9 +34,11 @@ pub struct DfsphParams {
     pub divergence_neighbor_fraction: Real,
     /// Relaxation factor `omega` of the Jacobi updates (`kappa += omega residual alpha /
     /// scale`). Plain Jacobi (`omega = 1`) diverges on the high-frequency modes of the SPH
-    /// pressure operator: measured in a periodic box with a smooth divergence-free flow, kinetic
-    /// energy grows 8x within 300 steps at the default tolerance and 200x at 1e-5; with
-    /// `omega = 0.5` (as in IISPH) it decays.
+    /// pressure operator: in a periodic box with a smooth divergence-free (ABC) flow, kinetic
+    /// energy grows 8x within 300 steps at the default tolerance and 200x at 1e-5. With
+    /// `omega = 0.5, 0.6, 0.7` it decays in the same test, also at 100 iterations per step; the
+    /// default 0.7 is the fastest of these (8.7 iterations per step on the benchmark dam break
+    /// against 12.4 at 0.5).
     pub relaxation: Real,
 }
 
@@ -52,7 +54,7 @@ impl Default for DfsphParams {
             divergence_solve: true,
             warm_start: true,
             divergence_neighbor_fraction: 0.6,
-            relaxation: 0.5,
+            relaxation: 0.7,
         }
     }
 }
