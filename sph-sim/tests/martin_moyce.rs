@@ -73,14 +73,14 @@ fn interpolate(history: &[(Real, Real)], t: Real) -> Real {
 /// The VALIDATION.md tolerance: RMS of `Z/a` over `T in [0.8, 3.5]` at most 0.15.
 ///
 /// Known failure, so ignored in the default run (`cargo test -- --ignored` runs it): the
-/// simulated front leads the measurement by an RMS of 0.33-0.35 in `Z/a`, the same at 20 and 30
+/// simulated front leads the measurement by an RMS of 0.33-0.36 in `Z/a`, the same at 20 and 30
 /// particles per `a` and with WCSPH instead of DFSPH, from the first instants on (`Z/a = 1.35` at
 /// `T = 0.8` against 1.22 measured) while the later front speed agrees within 6% (1.44 against
 /// 1.36 in `dZ/dT` over `T in [2, 3.35]`). An inviscid column released at once runs ahead of the
 /// experiment, whose gate was lifted in a finite time and whose front is slowed by floor
 /// friction that a free-slip SPH floor at this resolution does not see.
 #[test]
-#[ignore = "known failure: the front leads Martin & Moyce by RMS 0.35 > 0.15 (see the doc comment)"]
+#[ignore = "known failure: the front leads Martin & Moyce by RMS 0.36 > 0.15 (see the doc comment)"]
 fn dam_break_front_follows_martin_moyce() {
     let data = reference();
     let history = front_history(20, 3.6);
