@@ -25,6 +25,6 @@ pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};
 pub use stages::{Pipeline, Stage};
 pub use stats::{RunSummary, StepStats};
-pub use world::World;
+pub use world::{World, WorldParts};
 
 pub use sph_kernels::math::{Real, Vector};

@@ -7,7 +7,7 @@
 use sph_kernels::math::{Real, Vector};
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_neighbors::{CompactHashGrid, morton_permutation};
-use sph_solvers::{Neighborhood, StepContext, compute_density, parallel};
+use sph_solvers::{Neighborhood, compute_density, parallel};
 
 use crate::{InstabilityError, SimError, StepStats, World};
 
@@ -232,12 +232,8 @@ impl Stage for DensitySummation {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        let ctx = StepContext {
-            neighborhood: &world.neighborhood,
-            boundary: &world.boundary,
-            dt: world.dt,
-        };
-        compute_density(&mut world.fluid, &ctx);
+        let parts = world.parts();
+        compute_density(parts.fluid, &parts.ctx);
         let f = &world.fluid;
         let n = f.len();
         let compression = |i: usize| (f.density[i] / f.rest_density[i] - 1.0).max(0.0);
@@ -272,15 +268,12 @@ impl Stage for PressureStart {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        let ctx = StepContext {
-            neighborhood: &world.neighborhood,
-            boundary: &world.boundary,
-            dt: world.dt,
-        };
-        let report = world
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        let report = parts
             .pressure
-            .correct_divergence(&mut world.fluid, &ctx)
-            .map_err(solver_failed(world.step, world.time))?;
+            .correct_divergence(parts.fluid, &parts.ctx)
+            .map_err(fail)?;
         stats.divergence_iterations = report.iterations;
         stats.divergence_solver_error = report.error;
         Ok(())
@@ -299,14 +292,11 @@ impl Stage for NonPressureForces {
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         let g = world.current_gravity();
         world.fluid.acceleration.iter_mut().for_each(|a| *a = g);
-        if let Some(visc) = world.viscosity.as_mut() {
-            let ctx = StepContext {
-                neighborhood: &world.neighborhood,
-                boundary: &world.boundary,
-                dt: world.dt,
-            };
-            visc.add_acceleration(&mut world.fluid, &ctx)
-                .map_err(solver_failed(world.step, world.time))?;
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        if let Some(visc) = parts.viscosity {
+            visc.add_acceleration(parts.fluid, &parts.ctx)
+                .map_err(fail)?;
         }
         Ok(())
     }
@@ -407,14 +397,11 @@ impl Stage for VelocityPrediction {
             .zip(acc.par_iter())
             .with_min_len(parallel::CHUNK)
             .for_each(|(v, a)| *v += dt * *a);
-        if let Some(visc) = world.viscosity.as_mut() {
-            let ctx = StepContext {
-                neighborhood: &world.neighborhood,
-                boundary: &world.boundary,
-                dt,
-            };
-            visc.correct_velocity(&mut world.fluid, &ctx)
-                .map_err(solver_failed(world.step, world.time))?;
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        if let Some(visc) = parts.viscosity {
+            visc.correct_velocity(parts.fluid, &parts.ctx)
+                .map_err(fail)?;
         }
         Ok(())
     }
@@ -430,15 +417,12 @@ impl Stage for PressureSolve {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        let ctx = StepContext {
-            neighborhood: &world.neighborhood,
-            boundary: &world.boundary,
-            dt: world.dt,
-        };
-        let report = world
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        let report = parts
             .pressure
-            .correct_density(&mut world.fluid, &ctx)
-            .map_err(solver_failed(world.step, world.time))?;
+            .correct_density(parts.fluid, &parts.ctx)
+            .map_err(fail)?;
         stats.pressure_iterations = report.iterations;
         stats.pressure_solver_error = report.error;
         stats.boundary_force = world.pressure.boundary_force();

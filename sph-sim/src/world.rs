@@ -49,6 +49,18 @@ pub struct World {
     pub last_pressure_iterations: usize,
 }
 
+/// Disjoint borrows of a [`World`] for a solver call (see [`World::parts`]).
+pub struct WorldParts<'a> {
+    /// The fluid, to be updated.
+    pub fluid: &'a mut FluidParticles,
+    /// The pressure solver.
+    pub pressure: &'a mut dyn PressureSolver,
+    /// The viscosity solver, if the scene has one.
+    pub viscosity: Option<&'a mut (dyn ViscositySolver + 'static)>,
+    /// Neighbourhood, boundary and step size.
+    pub ctx: StepContext<'a>,
+}
+
 impl World {
     /// The solver context of the current step.
     pub fn context(&self) -> StepContext<'_> {
@@ -56,6 +68,21 @@ impl World {
             neighborhood: &self.neighborhood,
             boundary: &self.boundary,
             dt: self.dt,
+        }
+    }
+
+    /// The world split into what a solver call borrows: the fluid and the solvers mutably, the
+    /// rest as the step context.
+    pub fn parts(&mut self) -> WorldParts<'_> {
+        WorldParts {
+            fluid: &mut self.fluid,
+            pressure: self.pressure.as_mut(),
+            viscosity: self.viscosity.as_deref_mut(),
+            ctx: StepContext {
+                neighborhood: &self.neighborhood,
+                boundary: &self.boundary,
+                dt: self.dt,
+            },
         }
     }
 
