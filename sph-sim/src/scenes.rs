@@ -13,7 +13,7 @@ pub const BUILTIN: [(&str, &str); 4] = [
     ),
     (
         "hydrostatic",
-        "water column 0.4 m deep at rest in a 0.2 x 0.5 x 0.2 m box: checks pressure against rho0 g (H - y)",
+        "water column 0.4 m deep at rest on a floor, periodic sideways (0.2 x 0.2 m): pressure against rho0 g (H - y)",
     ),
     (
         "martin-moyce",
@@ -51,16 +51,30 @@ fn dam_break() -> Scene {
         .build_unchecked()
 }
 
-/// A water column of depth `depth` at rest in a box of footprint 0.2 x 0.2 m and height
-/// `depth + 0.1` m, particle radius `r`.
+/// A water column of depth `depth` at rest on a floor, periodic sideways over a 0.2 x 0.2 m
+/// footprint (an infinitely wide tank), particle radius `r`: the configuration of the
+/// hydrostatic validation (`sph-sim/tests/hydrostatic.rs`). Gravity is ramped up over 0.3 s and a
+/// settling viscosity of 0.01 m^2/s damps the start; neither changes the static solution. The
+/// floor is the bottom of a box of height `depth + 0.1` m whose side walls are left out across
+/// the periodic axes.
 pub fn hydrostatic(r: Real, depth: Real) -> Scene {
     SceneBuilder::new("hydrostatic")
         .description(
-            "Hydrostatic tank (VALIDATION.md section 1): pressure should follow rho0 g (H - y) \
-             and the floor should carry the fluid's weight.",
+            "Hydrostatic tank (VALIDATION.md section 1), periodic sideways: pressure should \
+             follow rho0 g (H - y) and the floor should carry the fluid's weight. Gravity ramps \
+             up over 0.3 s; nu = 0.01 m^2/s is a settling viscosity.",
         )
         .particle_radius(r)
-        .material(Material::water())
+        .material(Material {
+            viscosity: 0.01,
+            ..Material::water()
+        })
+        .gravity_ramp(0.3)
+        .periodic(
+            [0.0, 0.0, 0.0],
+            [0.2, depth + 0.1, 0.2],
+            [true, false, true],
+        )
         .fluid_box("water", [0.0, 0.0, 0.0], [0.2, depth, 0.2])
         .container([0.0, 0.0, 0.0], [0.2, depth + 0.1, 0.2], 2)
         .end_time(1.0)

@@ -11,7 +11,7 @@
 //! the symmetric SPH gradient cannot see (it exerts no force, so no solver removes it).
 
 use sph_kernels::{CubicSpline, Kernel};
-use sph_sim::scene::{PeriodicDomain, PressureConfig, Scene};
+use sph_sim::scene::{PressureConfig, Scene};
 use sph_sim::{Real, Simulation, scenes};
 
 const G: Real = 9.81;
@@ -28,15 +28,16 @@ struct Outcome {
 }
 
 fn run(pressure: PressureConfig, end_time: Real) -> Outcome {
+    // The built-in scene is the validated configuration (periodic sideways, gravity ramp,
+    // settling viscosity); check that it still is.
     let mut scene: Scene = scenes::hydrostatic(R, DEPTH);
+    assert_eq!(scene.materials[0].viscosity, 0.01);
+    assert_eq!(scene.gravity_ramp, 0.3);
+    assert_eq!(
+        scene.periodic.as_ref().map(|p| p.axes),
+        Some([true, false, true])
+    );
     scene.pressure = pressure;
-    scene.materials[0].viscosity = 0.01;
-    scene.gravity_ramp = 0.3;
-    scene.periodic = Some(PeriodicDomain {
-        min: [0.0; 3],
-        max: [0.2, 1.0, 0.2],
-        axes: [true, false, true],
-    });
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let n = sim.fluid().len();
     let mut p_sum = vec![0.0; n];
