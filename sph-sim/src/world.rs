@@ -62,15 +62,6 @@ pub struct WorldParts<'a> {
 }
 
 impl World {
-    /// The solver context of the current step.
-    pub fn context(&self) -> StepContext<'_> {
-        StepContext {
-            neighborhood: &self.neighborhood,
-            boundary: &self.boundary,
-            dt: self.dt,
-        }
-    }
-
     /// The world split into what a solver call borrows: the fluid and the solvers mutably, the
     /// rest as the step context.
     pub fn parts(&mut self) -> WorldParts<'_> {

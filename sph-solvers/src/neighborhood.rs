@@ -109,11 +109,6 @@ impl Neighborhood {
         }
     }
 
-    /// Whether fluid particle lists exist for `n` particles with boundary lists alongside.
-    pub fn has_boundary(&self) -> bool {
-        self.boundary.pair_count() > 0
-    }
-
     /// Heap bytes held by lists and kernel caches.
     pub fn heap_bytes(&self) -> usize {
         self.fluid.heap_bytes()

@@ -255,7 +255,8 @@ impl Dfsph {
             });
     }
 
-    /// `Drho_i/Dt = sum_j m_j (v_i - v_j) . grad W_ij + sum_b psi_b (v_i - v_b) . grad W_ib`.
+    /// The constrained density rate `sum_j m_j (v_i - v_j) . grad W_ij + 2 sum_b psi_b (v_i - v_b)
+    /// . grad W_ib` (mirrored boundary, see `prepare`).
     #[inline(always)]
     fn density_rate(&self, i: usize, velocity: &[Vector], ctx: &StepContext) -> Real {
         let vi = velocity[i];
