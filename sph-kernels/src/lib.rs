@@ -11,6 +11,8 @@
 #![warn(missing_docs)]
 
 mod kernel;
+mod lattice;
 pub mod math;
 
 pub use kernel::{CubicSpline, Kernel, KernelChoice, KernelVisitor, WendlandC2};
+pub use lattice::LatticeSums;

@@ -18,7 +18,7 @@ use crate::scene::{
 ///     .particle_radius(0.025)
 ///     .material(Material::water())
 ///     .fluid_box("water", [0.0, 0.0, 0.0], [0.2, 0.4, 0.2])
-///     .container([0.0, 0.0, 0.0], [0.6, 0.5, 0.2], 2)
+///     .container([0.0, 0.0, 0.0], [0.6, 0.5, 0.2])
 ///     .end_time(0.05)
 ///     .build()?;
 /// let mut sim = Simulation::new(&scene)?;
@@ -61,7 +61,6 @@ impl SceneBuilder {
                 fps: 30.0,
                 reorder_interval: 20,
                 boundary_correction: 0.25,
-                boundary_pressure: Default::default(),
                 max_speed: None,
             },
         }
@@ -126,13 +125,13 @@ impl SceneBuilder {
         self
     }
 
-    /// Adds a closed box container with `layers` wall layers.
-    pub fn container(mut self, min: Vec3, max: Vec3, layers: usize) -> Self {
+    /// Adds a closed box container (every face a wall, except across periodic axes).
+    pub fn container(mut self, min: Vec3, max: Vec3) -> Self {
         self.scene.boundaries.push(Boundary::Container {
             min,
             max,
-            layers,
             open: Vec::new(),
+            moving: Vec::new(),
         });
         self
     }

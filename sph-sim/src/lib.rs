@@ -7,6 +7,7 @@
 // `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
 #![allow(clippy::unnecessary_cast)]
 
+pub mod analytic;
 mod builder;
 mod error;
 pub mod recording;

@@ -67,34 +67,19 @@ pub struct Scene {
     /// Steps between reorderings of the particles along a Morton curve (0 = never).
     #[serde(default = "default_reorder_interval")]
     pub reorder_interval: u32,
-    /// Distance to boundary particles, as a fraction of the support radius, below which the
-    /// position correction of MODEL.md section 5 pushes a fluid particle back (0 switches it
-    /// off). MODEL.md writes `0.5 h`; with `h = 4r` that is exactly the rest distance of the
-    /// first fluid layer from the wall, so the rule would fire on every slightly compressed
-    /// wall particle and carry the fluid instead of the pressure. The default `0.25 h` (one
-    /// particle radius) keeps it a safety net against real penetration.
+    /// Distance to the boundary particles of obstacles, as a fraction of the support radius,
+    /// below which the position correction of MODEL.md section 5 pushes a fluid particle back
+    /// (0 switches it off). MODEL.md writes `0.5 h`; with `h = 4r` that is exactly the rest
+    /// distance of the first fluid layer from the wall, so the rule would fire on every slightly
+    /// compressed wall particle and carry the fluid instead of the pressure. The default
+    /// `0.25 h` (one particle radius) keeps it a safety net against real penetration.
+    /// (Container faces always keep the fluid inside; see `Boundary::Container`.)
     #[serde(default = "default_boundary_correction")]
     pub boundary_correction: Real,
-    /// Pressure of the boundary particles in the pressure force.
-    #[serde(default)]
-    pub boundary_pressure: BoundaryPressureModel,
     /// Speed (m/s) above which the run is declared unstable. Defaults to ten times the larger of
     /// the free-fall speed over the domain and the fastest initial speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<Real>,
-}
-
-/// How boundary particles get the pressure they push the fluid with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum BoundaryPressureModel {
-    /// Extrapolated from the fluid neighbours of each boundary particle, with the hydrostatic
-    /// difference between them and the wall (Adami et al. 2012): walls carry the fluid's
-    /// pressure gradient along them, so a closed tank can rest.
-    #[default]
-    Extrapolated,
-    /// Mirrored from the fluid particle (`p_b = p_i`, MODEL.md section 5).
-    Mirrored,
 }
 
 fn default_support_ratio() -> Real {
@@ -202,19 +187,23 @@ pub const FACE_NAMES: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", tag = "type", deny_unknown_fields)]
 pub enum Boundary {
-    /// The inside of a box is the fluid region; walls lie outside it.
+    /// The inside of a box is the fluid region; its faces are mirror walls: every fluid particle
+    /// within a support radius of a face sees its mirror image across the face (and across two
+    /// or three faces near edges and corners), so any box size holds water, fluid slides along
+    /// a face without lattice friction, and the no-slip plane lies on the face. A particle that
+    /// crosses a face is put back inside (a safety net, counted in `position_corrections`).
     Container {
         /// Lower corner of the inside.
         min: Vec3,
         /// Upper corner of the inside.
         max: Vec3,
-        /// Wall layers.
-        #[serde(default = "default_layers")]
-        layers: usize,
         /// Faces left open (names from [`FACE_NAMES`]); walls across periodic axes are left
         /// out automatically.
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         open: Vec<String>,
+        /// Faces that slide in their own plane (a Couette lid, a conveyor floor).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        moving: Vec<MovingFace>,
     },
     /// A rectangular plane patch with layers behind it.
     Plane {
@@ -270,6 +259,16 @@ pub enum Boundary {
     },
 }
 
+/// A container face sliding in its own plane.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingFace {
+    /// Face name (from [`FACE_NAMES`]).
+    pub face: String,
+    /// Velocity (m/s); its component along the face's normal must be zero.
+    pub velocity: Vec3,
+}
+
 fn default_layers() -> usize {
     2
 }
@@ -301,14 +300,14 @@ pub enum PressureConfig {
         /// Maximum divergence-free iterations.
         #[serde(default = "default_max_iterations")]
         max_divergence_iterations: usize,
-        /// Run the divergence-free solver (off by default: see
-        /// `sph_solvers::DfsphParams::divergence_solve`).
-        #[serde(default)]
+        /// Run the divergence-free solver (on by default, as Bender & Koschier's algorithm).
+        #[serde(default = "default_true")]
         divergence_solve: bool,
         /// Warm-start both solvers from the previous step.
         #[serde(default = "default_true")]
         warm_start: bool,
-        /// Jacobi relaxation factor in (0, 1].
+        /// Relaxation factor of the projected Jacobi iterations, in (0, 1] (see
+        /// `sph_solvers::DfsphParams::relaxation`).
         #[serde(default = "default_relaxation")]
         relaxation: Real,
     },
@@ -329,10 +328,10 @@ fn default_divergence_tolerance() -> Real {
     0.001
 }
 fn default_min_density_iterations() -> usize {
-    2
+    0
 }
 fn default_min_divergence_iterations() -> usize {
-    1
+    0
 }
 fn default_max_iterations() -> usize {
     100
@@ -341,7 +340,7 @@ fn default_true() -> bool {
     true
 }
 fn default_relaxation() -> Real {
-    0.7
+    0.5
 }
 fn default_exponent() -> Real {
     7.0
@@ -363,7 +362,7 @@ impl PressureConfig {
             max_density_iterations: default_max_iterations(),
             min_divergence_iterations: default_min_divergence_iterations(),
             max_divergence_iterations: default_max_iterations(),
-            divergence_solve: false,
+            divergence_solve: true,
             warm_start: true,
             relaxation: default_relaxation(),
         }
@@ -418,7 +417,9 @@ pub struct ViscosityConfig {
     /// Pair mean.
     #[serde(default)]
     pub mean: ViscosityMean,
-    /// Viscous CFL factor `c2` of `dt <= c2 r^2 / (8 nu_max)`.
+    /// Fraction of the explicit viscosity's stability limit `2 / lambda_max` that the time
+    /// step may use (`lambda_max` the largest eigenvalue of the viscosity operator, estimated
+    /// every step; see `sph_solvers::ExplicitViscosity`).
     #[serde(default = "default_viscous_cfl")]
     pub cfl: Real,
     /// Monaghan artificial viscosity on top of the material viscosity (none by default).
@@ -440,7 +441,7 @@ pub struct ArtificialViscosityConfig {
 }
 
 fn default_viscous_cfl() -> Real {
-    0.4
+    0.8
 }
 
 impl Default for ViscosityConfig {

@@ -45,7 +45,7 @@ fn dam_break() -> Scene {
         .particle_radius(0.0125)
         .material(Material::water())
         .fluid_box("water", [0.0, 0.0, 0.0], [0.5, 0.8, 0.6])
-        .container([0.0, 0.0, 0.0], [1.6, 1.0, 0.6], 2)
+        .container([0.0, 0.0, 0.0], [1.6, 1.0, 0.6])
         .end_time(2.0)
         .fps(30.0)
         .build_unchecked()
@@ -76,7 +76,7 @@ pub fn hydrostatic(r: Real, depth: Real) -> Scene {
             [true, false, true],
         )
         .fluid_box("water", [0.0, 0.0, 0.0], [0.2, depth, 0.2])
-        .container([0.0, 0.0, 0.0], [0.2, depth + 0.1, 0.2], 2)
+        .container([0.0, 0.0, 0.0], [0.2, depth + 0.1, 0.2])
         .end_time(1.0)
         .fps(20.0)
         .build_unchecked()
@@ -127,8 +127,8 @@ pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
         .boundary(Boundary::Container {
             min: [0.0, 0.0, 0.0],
             max: [15.0 * a, 3.0 * a, thickness],
-            layers: 2,
             open: Vec::new(),
+            moving: Vec::new(),
         })
         .end_time(end)
         .fps(200.0)
@@ -157,7 +157,7 @@ fn bench_dam_break() -> Scene {
             ..Material::water()
         })
         .fluid_box("water", [0.0, 0.0, 0.0], [0.8, 0.8, 0.8])
-        .container([0.0, 0.0, 0.0], [2.0, 1.2, 0.8], 2)
+        .container([0.0, 0.0, 0.0], [2.0, 1.2, 0.8])
         .pressure(pressure)
         .time_step(TimeStepConfig::Fixed { dt: 0.002 })
         .end_time(0.41)

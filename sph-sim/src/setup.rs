@@ -1,18 +1,18 @@
 //! From a [`Scene`] to particles and solvers: validation with precise error locations, fluid
 //! and boundary sampling, solver construction.
 
-use sph_boundary::{BoundaryParticles, Cylinder, PlanePatch, TriangleMesh, Walls};
+use sph_boundary::{BoundaryParticles, Cylinder, MirrorBox, MirrorWalls, PlanePatch, TriangleMesh, Walls};
 use sph_kernels::math::{Aabb, Real, Vector};
 use sph_kernels::{Kernel, KernelVisitor};
 use sph_neighbors::{NeighborLists, Periodicity};
 use sph_solvers::{
-    ArtificialViscosity, BoundaryPressure, Dfsph, DfsphParams, ExplicitViscosity, FluidParticles,
-    PairMean, PressureSolver, TimeStepping, ViscositySolver, WallFriction, Wcsph, WcsphParams,
+    ArtificialViscosity, Dfsph, DfsphParams, ExplicitViscosity, FluidParticles, PairMean,
+    PressureSolver, TimeStepping, ViscositySolver, WallFriction, Wcsph, WcsphParams,
 };
 
 use crate::scene::{
-    Boundary, BoundaryPressureModel, FACE_NAMES, FluidShape, PressureConfig, Scene, TimeStepConfig,
-    Vec3, ViscosityMean, WallCondition,
+    Boundary, FACE_NAMES, FluidShape, PressureConfig, Scene, TimeStepConfig, Vec3, ViscosityMean,
+    WallCondition,
 };
 use crate::{SceneError, SimError};
 
@@ -178,8 +178,8 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
             Boundary::Container {
                 min,
                 max,
-                layers,
                 open,
+                moving,
             } => {
                 c.ordered(&p, *min, *max)?;
                 for (k, face) in open.iter().enumerate() {
@@ -190,7 +190,33 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                         ));
                     }
                 }
-                *layers
+                for (k, m) in moving.iter().enumerate() {
+                    let path = format!("{p}.moving[{k}]");
+                    let Some(index) = FACE_NAMES.iter().position(|f| *f == m.face) else {
+                        return Err(c.err(
+                            format!("{path}.face"),
+                            format!("unknown face `{}`, expected one of {FACE_NAMES:?}", m.face),
+                        ));
+                    };
+                    if open.contains(&m.face) {
+                        return Err(c.err(
+                            format!("{path}.face"),
+                            format!("face `{}` is open and cannot move", m.face),
+                        ));
+                    }
+                    c.finite3(&format!("{path}.velocity"), m.velocity)?;
+                    if m.velocity[index / 2] != 0.0 {
+                        return Err(c.err(
+                            format!("{path}.velocity"),
+                            format!(
+                                "a face slides in its own plane: component {} must be 0, got {}",
+                                index / 2,
+                                m.velocity[index / 2]
+                            ),
+                        ));
+                    }
+                }
+                1
             }
             Boundary::Plane {
                 center,
@@ -319,8 +345,14 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
     Ok(())
 }
 
-/// Lattice points of a fluid shape at spacing `dx`, starting half a spacing inside the faces.
-fn sample_fluid(shape: &FluidShape, dx: Real) -> Vec<Vector> {
+/// Lattice points of a fluid shape at about spacing `dx`, and the volume of each point's cell.
+///
+/// A box is filled exactly: each edge of length `L` gets `n = round(L / dx)` lattice lines at
+/// spacing `L / n`, starting half a spacing inside the faces, so a block that fills a container
+/// of any size leaves no gap at its walls (the spacing differs from `dx` by at most `dx / 2n`,
+/// under 3% from 17 lines on). An edge shorter than half a spacing gets no line. A ball takes the points of the cubic lattice of
+/// spacing `dx` aligned with its bounding box that lie inside it.
+fn sample_fluid(shape: &FluidShape, dx: Real) -> (Vec<Vector>, Real) {
     let (min, max) = match shape {
         FluidShape::Box { min, max } => (v(*min), v(*max)),
         FluidShape::Sphere { center, radius } => (
@@ -329,14 +361,30 @@ fn sample_fluid(shape: &FluidShape, dx: Real) -> Vec<Vector> {
         ),
     };
     let size = max - min;
-    // A tiny relative slack so that a box of exactly k spacings yields k particles.
-    let count = |len: Real| ((len / dx) * (1.0 + 1e-9)).floor().max(0.0) as usize;
-    let (nx, ny, nz) = (count(size.x), count(size.y), count(size.z));
+    let spacing = match shape {
+        FluidShape::Box { .. } => {
+            // An edge with no line leaves the block empty (reported by the caller).
+            let lines = |len: Real| (len / dx).round().max(0.5);
+            Vector::new(
+                size.x / lines(size.x),
+                size.y / lines(size.y),
+                size.z / lines(size.z),
+            )
+        }
+        FluidShape::Sphere { .. } => Vector::splat(dx),
+    };
+    // A tiny relative slack so that an edge of exactly k spacings yields k particles.
+    let count = |len: Real, s: Real| ((len / s) * (1.0 + 1e-9)).floor().max(0.0) as usize;
+    let (nx, ny, nz) = (
+        count(size.x, spacing.x),
+        count(size.y, spacing.y),
+        count(size.z, spacing.z),
+    );
     let mut out = Vec::with_capacity(nx * ny * nz);
     for i in 0..nx {
         for j in 0..ny {
             for k in 0..nz {
-                let p = min + (Vector::new(i as Real, j as Real, k as Real) + 0.5) * dx;
+                let p = min + (Vector::new(i as Real, j as Real, k as Real) + 0.5) * spacing;
                 let inside = match shape {
                     FluidShape::Box { .. } => true,
                     FluidShape::Sphere { center, radius } => (p - v(*center)).length() <= *radius,
@@ -347,7 +395,7 @@ fn sample_fluid(shape: &FluidShape, dx: Real) -> Vec<Vector> {
             }
         }
     }
-    out
+    (out, spacing.x * spacing.y * spacing.z)
 }
 
 /// The walls of a container, with open faces and periodic axes left out.
@@ -365,13 +413,55 @@ fn container_walls(open: &[String], periodic: [bool; 3]) -> Walls {
     walls
 }
 
-/// Samples every boundary of the scene into one set (volumes not yet computed). Also returns
-/// the index ranges of the lattice-sampled objects (containers and planes), whose particles sit
-/// on a regular lattice of spacing `2r` and so have the exact volume `(2r)^3`.
-fn sample_boundaries(
+/// The mirror walls of the scene's containers.
+fn mirror_walls(
     scene: &Scene,
     origin: &str,
     periodic: [bool; 3],
+) -> Result<MirrorWalls, SceneError> {
+    let mut walls = MirrorWalls::new();
+    for (i, b) in scene.boundaries.iter().enumerate() {
+        let Boundary::Container {
+            min,
+            max,
+            open,
+            moving,
+        } = b
+        else {
+            continue;
+        };
+        let wrap = |e: sph_boundary::BoundaryError| SceneError {
+            origin: origin.to_string(),
+            path: format!("boundaries[{i}]"),
+            reason: e.to_string(),
+        };
+        let mut container = MirrorBox::new(
+            Aabb::new(v(*min), v(*max)),
+            container_walls(open, [false; 3]),
+            periodic,
+        )
+        .map_err(wrap)?;
+        for m in moving {
+            let face = FACE_NAMES
+                .iter()
+                .position(|f| *f == m.face)
+                .expect("validated");
+            container = container
+                .with_face_velocity(face, v(m.velocity))
+                .map_err(wrap)?;
+        }
+        walls.push(container);
+    }
+    Ok(walls)
+}
+
+/// Samples every obstacle of the scene (every boundary but containers) into one set of boundary
+/// particles (volumes not yet computed). Also returns the index ranges of the lattice-sampled
+/// objects (plane patches), whose particles sit on a regular lattice of spacing `2r` and so have
+/// the exact volume `(2r)^3`.
+fn sample_boundaries(
+    scene: &Scene,
+    origin: &str,
 ) -> Result<(BoundaryParticles, Vec<std::ops::Range<usize>>), SceneError> {
     let dx = scene.spacing();
     let mut all = BoundaryParticles::default();
@@ -384,17 +474,7 @@ fn sample_boundaries(
             reason: e.to_string(),
         };
         let mut part = match b {
-            Boundary::Container {
-                min,
-                max,
-                layers,
-                open,
-            } => sph_boundary::box_container(
-                Aabb::new(v(*min), v(*max)),
-                dx,
-                *layers,
-                container_walls(open, periodic),
-            ),
+            Boundary::Container { .. } => continue,
             Boundary::Plane {
                 center,
                 normal,
@@ -447,7 +527,7 @@ fn sample_boundaries(
         .map_err(wrap)?;
         let start = all.len();
         all.append(&mut part);
-        if matches!(b, Boundary::Container { .. } | Boundary::Plane { .. }) {
+        if matches!(b, Boundary::Plane { .. }) {
             lattice.push(start..all.len());
         }
     }
@@ -458,6 +538,7 @@ fn sample_boundaries(
 pub(crate) struct Built {
     pub fluid: FluidParticles,
     pub boundary: BoundaryParticles,
+    pub walls: MirrorWalls,
     pub periodicity: Periodicity,
     pub domain: Option<Aabb>,
     pub max_speed: Real,
@@ -494,8 +575,9 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     };
     let periodic_axes = periodicity.axes();
 
-    // Boundaries and their volumes.
-    let (mut boundary, lattice_ranges) = sample_boundaries(scene, origin, periodic_axes)?;
+    // Container faces, obstacles and the obstacles' volumes.
+    let walls = mirror_walls(scene, origin, periodic_axes)?;
+    let (mut boundary, lattice_ranges) = sample_boundaries(scene, origin)?;
     if !boundary.is_empty() {
         let positions: Vec<Vector> = boundary
             .position
@@ -516,9 +598,9 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         // Akinci's V_b = 1 / sum_k W_bk counts only boundary neighbours, so on a multi-layer
         // lattice wall the surface layer (whose support reaches into the fluid side) gets a
         // volume 18% too large with the cubic spline at h = 4r, and fluid resting on it is
-        // 2.6% too dense (4.7% in corners; see sph-boundary's wall-density tests). A wall that
-        // continues the fluid lattice has the exact cell volume (2r)^3, which reproduces the
-        // bulk density; curved and mesh boundaries keep Akinci's volumes.
+        // 2.6% too dense (see sph-boundary's wall-density tests). A plane patch sampled on the
+        // fluid lattice has the exact cell volume (2r)^3, which reproduces the bulk density;
+        // curved and mesh boundaries keep Akinci's volumes.
         let cell = dx * dx * dx;
         for range in lattice_ranges {
             boundary.volume[range].iter_mut().for_each(|v| *v = cell);
@@ -532,10 +614,16 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         boundary.volume = perm.iter().map(|&k| boundary.volume[k as usize]).collect();
     }
 
-    // Domain the fluid must stay in.
+    // Domain the fluid must stay in: around the containers and the obstacles.
     let domain = match &scene.domain {
         Some(d) => Some(Aabb::new(v(d.min), v(d.max))),
-        None => Aabb::from_points(&boundary.position).map(|b| b.expanded(h)),
+        None => walls
+            .boxes()
+            .iter()
+            .map(|b| b.inner())
+            .chain(Aabb::from_points(&boundary.position))
+            .reduce(|a, b| Aabb::new(a.min.min(b.min), a.max.max(b.max)))
+            .map(|b| b.expanded(h)),
     };
 
     // Fluid.
@@ -549,7 +637,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             .position(|m| m.name == block.material)
             .expect("validated");
         let material = &scene.materials[material_index];
-        let points = sample_fluid(&block.shape, dx);
+        let (points, cell) = sample_fluid(&block.shape, dx);
         if points.is_empty() {
             return Err(c
                 .err(
@@ -579,7 +667,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         }
         let velocity = v(block.velocity);
         v0_max = v0_max.max(velocity.length());
-        let mass = material.density * dx * dx * dx;
+        let mass = material.density * cell;
         for p in points {
             let id = fluid.len();
             if id >= u32::MAX as usize {
@@ -597,7 +685,8 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         }
     }
 
-    // Fluid overlapping walls: any fluid particle closer than r to a boundary particle.
+    // Fluid overlapping walls: any fluid particle closer than r to a boundary particle, or
+    // beyond a container face but within a support radius of the container.
     if !boundary.is_empty() {
         let lists =
             sph_neighbors::cross_neighbors(&fluid.position, &boundary.position, r, &periodicity)
@@ -617,6 +706,43 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 .into());
         }
     }
+    for (k, container) in walls.boxes().iter().enumerate() {
+        let inner = container.inner();
+        let near = inner.expanded(h);
+        let outside = |p: Vector| {
+            (0..3).any(|a| !periodicity.is_axis_periodic(a) && (p[a] < inner.min[a] || p[a] > inner.max[a]))
+        };
+        let beyond_wall = |p: Vector| {
+            (0..3).any(|a| {
+                !periodicity.is_axis_periodic(a)
+                    && ((container.walls().min[a] && p[a] < inner.min[a])
+                        || (container.walls().max[a] && p[a] > inner.max[a]))
+            })
+        };
+        if let Some(i) = (0..fluid.len()).find(|&i| {
+            let p = fluid.position[i];
+            near.contains(p) && outside(p) && beyond_wall(p)
+        }) {
+            let block = block_of(scene, dx, fluid.id[i] as usize);
+            let p = fluid.position[i];
+            let index = scene
+                .boundaries
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| matches!(b, Boundary::Container { .. }))
+                .nth(k)
+                .map_or(0, |(index, _)| index);
+            return Err(c
+                .err(
+                    format!("fluids[{block}].shape"),
+                    format!(
+                        "the block overlaps the walls of boundaries[{index}] (particle at [{}, {}, {}] lies beyond a face of the container)",
+                        p.x, p.y, p.z
+                    ),
+                )
+                .into());
+        }
+    }
 
     // Instability bound on speed.
     let extent = domain
@@ -629,10 +755,6 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         .unwrap_or_else(|| 10.0 * (2.0 * g * extent).sqrt().max(v0_max).max(h / 1.0));
 
     // Solvers.
-    let boundary_pressure = match scene.boundary_pressure {
-        BoundaryPressureModel::Extrapolated => BoundaryPressure::Extrapolated,
-        BoundaryPressureModel::Mirrored => BoundaryPressure::Mirrored,
-    };
     let pressure: Box<dyn PressureSolver> = match scene.pressure {
         PressureConfig::Dfsph {
             density_tolerance,
@@ -655,7 +777,6 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 divergence_solve,
                 warm_start,
                 relaxation,
-                boundary_pressure,
                 ..DfsphParams::default()
             })
             .map_err(|e| c.err("pressure", e.to_string()))?,
@@ -667,7 +788,6 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             Wcsph::new(WcsphParams {
                 speed_of_sound,
                 exponent,
-                boundary_pressure,
                 ..WcsphParams::default()
             })
             .map_err(|e| c.err("pressure", e.to_string()))?,
@@ -681,7 +801,17 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     };
     let mut viscosity: Vec<Box<dyn ViscositySolver>> = Vec::new();
     if scene.materials.iter().any(|m| m.viscosity > 0.0) {
-        let mut s = ExplicitViscosity::new(wall);
+        struct Normalised {
+            wall: WallFriction,
+            spacing: Real,
+        }
+        impl KernelVisitor for Normalised {
+            type Output = ExplicitViscosity;
+            fn visit<K: Kernel>(self, kernel: K) -> ExplicitViscosity {
+                ExplicitViscosity::for_kernel(self.wall, &kernel, self.spacing)
+            }
+        }
+        let mut s = scene.kernel.visit(h, Normalised { wall, spacing: dx });
         s.mean = match scene.viscosity.mean {
             ViscosityMean::Arithmetic => PairMean::Arithmetic,
             ViscosityMean::Harmonic => PairMean::Harmonic,
@@ -715,6 +845,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     Ok(Built {
         fluid,
         boundary,
+        walls,
         periodicity,
         domain,
         max_speed,
@@ -729,7 +860,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
 fn block_of(scene: &Scene, dx: Real, id: usize) -> usize {
     let mut start = 0;
     for (i, b) in scene.fluids.iter().enumerate() {
-        start += sample_fluid(&b.shape, dx).len();
+        start += sample_fluid(&b.shape, dx).0.len();
         if id < start {
             return i;
         }

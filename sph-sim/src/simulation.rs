@@ -49,9 +49,11 @@ impl Simulation {
         };
         neighborhood.fluid = sph_neighbors::NeighborLists::new();
         let has_boundary = !built.boundary.is_empty();
+        let has_walls = !built.walls.is_empty();
         let world = World {
             fluid: built.fluid,
             boundary: built.boundary,
+            walls: built.walls,
             neighborhood,
             pressure: built.pressure,
             viscosity: built.viscosity,
@@ -78,7 +80,7 @@ impl Simulation {
         pipeline.push(Box::new(VelocityPrediction));
         pipeline.push(Box::new(PressureSolve));
         pipeline.push(Box::new(Advection));
-        if has_boundary && scene.boundary_correction > 0.0 {
+        if has_walls || (has_boundary && scene.boundary_correction > 0.0) {
             pipeline.push(Box::new(BoundaryCorrection {
                 fraction: scene.boundary_correction,
             }));

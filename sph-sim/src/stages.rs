@@ -110,12 +110,14 @@ impl Pipeline {
     }
 }
 
-/// Rebuilds the fluid grid and finds fluid-fluid and fluid-boundary neighbours; every
+/// Rebuilds the fluid grid and finds fluid-fluid neighbours, the mirror images of the fluid
+/// across container faces and their fluid neighbours, and the fluid-boundary neighbours; every
 /// `reorder_interval` steps it first sorts the particles along a Morton curve.
 pub struct NeighborSearch {
     reorder_interval: u32,
     fluid_grid: Option<CompactHashGrid>,
     boundary_grid: Option<CompactHashGrid>,
+    ghost_grid: Option<CompactHashGrid>,
 }
 
 impl NeighborSearch {
@@ -125,6 +127,7 @@ impl NeighborSearch {
             reorder_interval,
             fluid_grid: None,
             boundary_grid: None,
+            ghost_grid: None,
         }
     }
 }
@@ -169,6 +172,25 @@ impl Stage for NeighborSearch {
         let grid = self.fluid_grid.as_ref().expect("built above");
         grid.query_self(&world.fluid.position, h, &mut world.neighborhood.fluid)
             .map_err(nerr)?;
+        if !world.walls.is_empty() {
+            let nb = &mut world.neighborhood;
+            world
+                .walls
+                .generate(&world.fluid.position, h, &mut nb.ghosts);
+            match &mut self.ghost_grid {
+                Some(g) => g.rebuild(&nb.ghosts.position).map_err(nerr)?,
+                None => {
+                    self.ghost_grid = Some(
+                        CompactHashGrid::build(&nb.ghosts.position, h, &periodicity)
+                            .map_err(nerr)?,
+                    )
+                }
+            }
+            let ggrid = self.ghost_grid.as_ref().expect("built above");
+            ggrid
+                .query(&nb.ghosts.position, &world.fluid.position, h, &mut nb.ghost)
+                .map_err(nerr)?;
+        }
         if !world.boundary.is_empty() {
             if self.boundary_grid.is_none() {
                 self.boundary_grid = Some(
@@ -452,10 +474,12 @@ impl Stage for Advection {
     }
 }
 
-/// The position correction of MODEL.md section 5 against boundary penetration, with the
-/// threshold distance `fraction * h` (MODEL.md uses `0.5 h`).
+/// Keeps the fluid out of the walls: puts back inside every particle that crossed a container
+/// face (or came closer to it than a tenth of the particle radius), and applies the position
+/// correction of MODEL.md section 5 against obstacles with the threshold distance
+/// `fraction * h` (MODEL.md uses `0.5 h`; 0 switches it off).
 pub struct BoundaryCorrection {
-    /// Threshold as a fraction of the support radius.
+    /// Threshold against obstacles, as a fraction of the support radius.
     pub fraction: Real,
 }
 
@@ -465,19 +489,29 @@ impl Stage for BoundaryCorrection {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        if world.neighborhood.boundary.len() != world.fluid.len() {
-            return Ok(());
+        let h = world.neighborhood.support_radius;
+        let mut moved = 0;
+        if !world.walls.is_empty() {
+            moved += world.walls.keep_inside(
+                &mut world.fluid.position,
+                &mut world.fluid.velocity,
+                0.1 * world.particle_radius,
+                h,
+            );
         }
-        // The routine corrects within half of the length it is given.
-        let length = 2.0 * self.fraction * world.neighborhood.support_radius;
-        stats.position_corrections = sph_boundary::correct_positions_and_velocities(
-            &mut world.fluid.position,
-            &mut world.fluid.velocity,
-            &world.neighborhood.boundary,
-            &world.boundary,
-            length,
-            &world.neighborhood.periodicity,
-        );
+        if self.fraction > 0.0 && world.neighborhood.boundary.len() == world.fluid.len() {
+            // The routine corrects within half of the length it is given.
+            let length = 2.0 * self.fraction * h;
+            moved += sph_boundary::correct_positions_and_velocities(
+                &mut world.fluid.position,
+                &mut world.fluid.velocity,
+                &world.neighborhood.boundary,
+                &world.boundary,
+                length,
+                &world.neighborhood.periodicity,
+            );
+        }
+        stats.position_corrections = moved;
         Ok(())
     }
 }

@@ -1,6 +1,6 @@
 //! The state a pipeline works on.
 
-use sph_boundary::BoundaryParticles;
+use sph_boundary::{BoundaryParticles, MirrorWalls};
 use sph_kernels::KernelChoice;
 use sph_kernels::math::{Aabb, Real, Vector};
 use sph_solvers::{
@@ -13,8 +13,10 @@ use sph_solvers::{
 pub struct World {
     /// Fluid particles.
     pub fluid: FluidParticles,
-    /// Boundary particles (static; possibly none).
+    /// Boundary particles of obstacles (static; possibly none).
     pub boundary: BoundaryParticles,
+    /// Container faces, represented by mirror images of the fluid (possibly none).
+    pub walls: MirrorWalls,
     /// Neighbour lists and kernel caches of the current step.
     pub neighborhood: Neighborhood,
     /// Pressure solver.

@@ -41,6 +41,23 @@ impl<'a> StepContext<'a> {
         }
     }
 
+    /// Calls `f(g, s, w_ig, grad W_ig)` for every ghost neighbour `g` of fluid particle `i`,
+    /// with `s` the ghost's source particle (see [`sph_boundary::Ghosts`]).
+    #[inline(always)]
+    pub fn for_ghost(&self, i: usize, mut f: impl FnMut(usize, usize, Real, Vector)) {
+        let nb = &self.neighborhood;
+        if !nb.with_ghosts() {
+            return;
+        }
+        let range = nb.ghost.range(i);
+        let w = &nb.ghost_kernel.w[range.clone()];
+        let g = &nb.ghost_kernel.grad[range];
+        let source = &nb.ghosts.source;
+        for ((&k, &wv), &gv) in nb.ghost.neighbors(i).iter().zip(w).zip(g) {
+            f(k as usize, source[k as usize] as usize, wv, gv);
+        }
+    }
+
     /// Calls `f(j, w_ij, grad W_ij)` for every fluid neighbour `j` of fluid particle `i`.
     #[inline(always)]
     pub fn for_fluid(&self, i: usize, mut f: impl FnMut(usize, Real, Vector)) {

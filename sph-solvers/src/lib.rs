@@ -23,9 +23,7 @@ pub use density::compute_density;
 pub use error::SolverError;
 pub use fluid::{FluidParticles, ScalarField};
 pub use neighborhood::{Neighborhood, PairKernel};
-pub use pressure::{
-    BoundaryPressure, Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams,
-};
+pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};
 pub use timestep::TimeStepping;
 pub use viscosity::{
     ArtificialViscosity, ExplicitViscosity, PairMean, ViscosityReport, ViscositySolver,

@@ -1,6 +1,7 @@
 //! Neighbour lists of one time step together with the kernel evaluated on every pair.
 
 use rayon::prelude::*;
+use sph_boundary::Ghosts;
 use sph_kernels::Kernel;
 use sph_kernels::math::{Real, Vector};
 use sph_neighbors::{NeighborLists, Periodicity};
@@ -61,8 +62,11 @@ impl PairKernel {
 
 /// Everything the solvers need to know about who interacts with whom in the current step.
 ///
-/// Filled by the neighbour-search stage of the pipeline; read by every solver. The boundary part
-/// is empty in scenes without boundaries.
+/// Filled by the neighbour-search stage of the pipeline; read by every solver. Fluid particles
+/// interact with three kinds of neighbours: other fluid particles, the mirror images of fluid
+/// particles across container faces (`ghosts`, rebuilt every step), and boundary particles of
+/// obstacles (`boundary`, static). The ghost and boundary parts are empty in scenes without
+/// them.
 #[derive(Debug, Clone, Default)]
 pub struct Neighborhood {
     /// Support radius `h` of the kernel.
@@ -79,6 +83,12 @@ pub struct Neighborhood {
     pub boundary: NeighborLists,
     /// Kernel on the fluid-boundary pairs.
     pub boundary_kernel: PairKernel,
+    /// Mirror images of the fluid particles near container faces.
+    pub ghosts: Ghosts,
+    /// Ghost neighbours of each fluid particle (its own images included).
+    pub ghost: NeighborLists,
+    /// Kernel on the fluid-ghost pairs.
+    pub ghost_kernel: PairKernel,
 }
 
 impl Neighborhood {
@@ -107,13 +117,31 @@ impl Neighborhood {
                 &self.periodicity,
             );
         }
+        if !self.ghosts.is_empty() {
+            self.ghost_kernel.evaluate(
+                kernel,
+                &self.ghost,
+                fluid_positions,
+                &self.ghosts.position,
+                &self.periodicity,
+            );
+        }
+    }
+
+    /// Whether the step has ghost pairs (a scene with containers and fluid near their faces).
+    #[inline(always)]
+    pub fn with_ghosts(&self) -> bool {
+        !self.ghosts.is_empty() && !self.ghost.is_empty()
     }
 
     /// Heap bytes held by lists and kernel caches.
     pub fn heap_bytes(&self) -> usize {
         self.fluid.heap_bytes()
             + self.boundary.heap_bytes()
+            + self.ghost.heap_bytes()
             + self.fluid_kernel.heap_bytes()
             + self.boundary_kernel.heap_bytes()
+            + self.ghost_kernel.heap_bytes()
+            + self.ghosts.heap_bytes()
     }
 }

@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
-use crate::parallel::{CHUNK, max_of};
+use crate::parallel::CHUNK;
 use crate::{FluidParticles, SolverError, StepContext};
 
 /// Outcome of one viscosity solver call.
@@ -49,26 +49,16 @@ pub trait ViscositySolver: Send {
     fn max_time_step(&self, fluid: &FluidParticles, particle_radius: Real) -> Option<Real>;
 }
 
-/// How fluid particles rub against boundary particles.
+/// How fluid particles rub against walls.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WallFriction {
-    /// Boundary particles at the wall velocity take part in the viscosity term with the fluid
-    /// particle's viscosity.
+    /// No-slip: the velocity field is extended across container faces by the no-slip image
+    /// `2 v_wall - v` of each mirrored particle, which puts the wall velocity exactly at the
+    /// face; boundary particles of obstacles take part at their wall velocity.
     NoSlip,
-    /// No viscous coupling to walls.
+    /// Free slip: container faces see the mirror image of the velocity (tangential components
+    /// kept), which exerts no shear stress; no viscous coupling to obstacles.
     Slip,
-    /// The viscosity term against walls scaled by this factor (1 = no-slip, 0 = slip).
-    Scaled(Real),
-}
-
-impl WallFriction {
-    fn factor(self) -> Real {
-        match self {
-            WallFriction::NoSlip => 1.0,
-            WallFriction::Slip => 0.0,
-            WallFriction::Scaled(f) => f,
-        }
-    }
 }
 
 /// How the pair viscosity `nu_ij` is formed from `nu_i` and `nu_j`.
@@ -93,37 +83,77 @@ impl PairMean {
     }
 }
 
-/// The explicit Laplacian viscosity of MODEL.md section 3 (Brookshaw / Monaghan, d = 3):
-/// `a_i += 2(d+2) sum_j nu_ij (m_j/rho_j) (v_ij . x_ij) / (|x_ij|^2 + eta^2) grad W_ij`, plus the
-/// same against boundary particles (volume `V_b`, wall velocity `v_b`, viscosity `nu_i` times the
-/// [`WallFriction`] factor). Galilean invariant; conserves linear and angular momentum.
+/// Explicit viscosity with the Laplacian of Morris, Fox & Zhu (1997), per velocity component:
+///
+/// `a_i += C sum_j 2 nu_ij (m_j / rho_ij) (-x_ij . grad W_ij) / (|x_ij|^2 + eta^2) (v_j - v_i)`
+///
+/// over fluid neighbours `j` (`rho_ij = (rho_i + rho_j) / 2`, `nu_ij` the [`PairMean`]), over
+/// the mirror images of fluid particles across container faces (with the image's velocity of
+/// the [`WallFriction`]), and over boundary particles of obstacles (volume `V_b`, wall velocity
+/// `v_b`, the fluid particle's viscosity; no-slip only). `eta^2 = eta_factor (h/2)^2`.
+///
+/// `C` (`normalization`) makes the operator exact for quadratic velocity fields on the particle
+/// lattice: without it the operator is 1.27% too strong with the cubic spline at `h = 2 dx`
+/// (see `sph_kernels::LatticeSums`), which would fail a 1% Poiseuille profile at any
+/// resolution. The pair terms are symmetric, so linear momentum is conserved exactly; the pair
+/// force is along `v_ij`, not `x_ij`, so angular momentum is conserved only as far as the
+/// neighbourhood is symmetric (exactly on a lattice). The thesis's form
+/// `2(d+2) sum_j nu V_j (v_ij . x_ij) / (|x_ij|^2 + eta^2) grad W_ij` conserves angular momentum
+/// but relies on an isotropy its 4th moments do not have on a small support: it is 29% weak in
+/// shear at `h = 2 dx`.
+///
+/// Explicit integration is stable for `dt <= 2 / lambda_max`, `lambda_max` the largest
+/// eigenvalue of the operator (with the viscosities). Each call records the largest diagonal
+/// `D_i = sum of the coefficients of v_i` over the particles; `lambda_max` is estimated as
+/// `eigenvalue_ratio * max_i D_i`, the ratio of the lattice (`LatticeSums::
+/// laplacian_eigenvalue_ratio`, 1.37 for the cubic spline at `h = 2 dx`; between 1 and 2 for
+/// any such operator by Gershgorin's theorem, so 2 is always safe).
 #[derive(Debug, Clone)]
 pub struct ExplicitViscosity {
     /// Wall coupling.
     pub wall: WallFriction,
     /// Pair mean of the viscosity.
     pub mean: PairMean,
-    /// `eta^2 = eta_factor h^2` regularises the denominator (0.01 in MODEL.md), with `h` the
-    /// smoothing length, half the support radius (Monaghan's convention: `eta = 0.1 h`). Taken
-    /// on the support radius instead, `eta` would weaken the nearest-neighbour terms by 4% at
-    /// the default support and by 16% at twice that.
+    /// `eta^2 = eta_factor (h/2)^2` regularises the denominator (0.01).
     pub eta_factor: Real,
-    /// Viscous CFL factor `c2` in `dt <= c2 r^2 / (8 nu_max)` (MODEL.md section 7).
+    /// The normalisation `C` (1 = Morris's operator as published).
+    pub normalization: Real,
+    /// `lambda_max / max_i D_i` assumed by the time-step bound (2 = Gershgorin's bound).
+    pub eigenvalue_ratio: Real,
+    /// Fraction of the stability limit `2 / lambda_max` the time step may use.
     pub cfl: Real,
-    /// Skips all work when every viscosity is zero.
-    skip_inviscid: bool,
+    /// Largest diagonal `D_i` of the last call (1/s); 0 before the first.
+    largest_diagonal: Real,
 }
 
 impl ExplicitViscosity {
-    /// A solver with the given wall coupling, arithmetic mean, `eta_factor = 0.01`, `cfl = 0.4`.
+    /// Morris's operator as published (`C = 1`), Gershgorin's time-step bound (ratio 2),
+    /// arithmetic mean, `eta_factor = 0.01`, `cfl = 0.8`.
     pub fn new(wall: WallFriction) -> Self {
         Self {
             wall,
             mean: PairMean::Arithmetic,
             eta_factor: 0.01,
-            cfl: 0.4,
-            skip_inviscid: true,
+            normalization: 1.0,
+            eigenvalue_ratio: 2.0,
+            cfl: 0.8,
+            largest_diagonal: 0.0,
         }
+    }
+
+    /// The operator normalised for `kernel` on a lattice of spacing `spacing`, with the
+    /// lattice's eigenvalue ratio for the time-step bound.
+    pub fn for_kernel<K: sph_kernels::Kernel>(wall: WallFriction, kernel: &K, spacing: Real) -> Self {
+        let mut s = Self::new(wall);
+        let sums = sph_kernels::LatticeSums::new(kernel, spacing, s.eta_factor);
+        s.normalization = sums.laplacian_normalization;
+        s.eigenvalue_ratio = sums.laplacian_eigenvalue_ratio();
+        s
+    }
+
+    /// Largest diagonal `D_i` of the last call (1/s).
+    pub fn largest_diagonal(&self) -> Real {
+        self.largest_diagonal
     }
 }
 
@@ -138,15 +168,17 @@ impl ViscositySolver for ExplicitViscosity {
         ctx: &StepContext,
     ) -> Result<ViscosityReport, SolverError> {
         let nu = &fluid.viscosity;
-        if self.skip_inviscid && nu.iter().all(|&v| v == 0.0) {
+        if nu.iter().all(|&v| v == 0.0) {
+            self.largest_diagonal = 0.0;
             return Ok(ViscosityReport::default());
         }
         let nb = ctx.neighborhood;
         let h = 0.5 * nb.support_radius;
         let eta2 = self.eta_factor * h * h;
-        let wall = self.wall.factor();
+        let no_slip = self.wall == WallFriction::NoSlip;
         let mean = self.mean;
         let per = nb.periodicity;
+        let c = 2.0 * self.normalization;
         let (x, v, m, rho) = (
             &fluid.position,
             &fluid.velocity,
@@ -158,39 +190,61 @@ impl ViscositySolver for ExplicitViscosity {
             &ctx.boundary.velocity,
             &ctx.boundary.volume,
         );
-        const FACTOR: Real = 2.0 * (3.0 + 2.0);
-        fluid
+        let ghosts = &nb.ghosts;
+        let diagonals: Vec<Real> = fluid
             .acceleration
-            .par_iter_mut()
-            .with_min_len(CHUNK)
+            .par_chunks_mut(CHUNK)
             .enumerate()
-            .for_each(|(i, a)| {
-                let (xi, vi, nui) = (x[i], v[i], nu[i]);
-                let mut sum = Vector::ZERO;
-                ctx.for_fluid(i, |j, _, g| {
-                    let xij = per.separation(xi, x[j]);
-                    let vij = vi - v[j];
-                    let s = mean.of(nui, nu[j]) * (m[j] / rho[j]) * vij.dot(xij)
-                        / (xij.length_squared() + eta2);
-                    sum += s * g;
-                });
-                if wall != 0.0 {
-                    let mut sb = Vector::ZERO;
-                    ctx.for_boundary(i, |b, _, g| {
-                        let xib = per.separation(xi, xb[b]);
-                        let vib = vi - vb[b];
-                        sb += (vol[b] * vib.dot(xib) / (xib.length_squared() + eta2)) * g;
+            .map(|(chunk, acc)| {
+                let mut largest: Real = 0.0;
+                for (k, a) in acc.iter_mut().enumerate() {
+                    let i = chunk * CHUNK + k;
+                    let (xi, vi, nui, rhoi) = (x[i], v[i], nu[i], rho[i]);
+                    let mut sum = Vector::ZERO;
+                    let mut diagonal = 0.0;
+                    ctx.for_fluid(i, |j, _, g| {
+                        let xij = per.separation(xi, x[j]);
+                        let kij = mean.of(nui, nu[j]) * (2.0 * m[j] / (rhoi + rho[j]))
+                            * (-xij.dot(g))
+                            / (xij.length_squared() + eta2);
+                        sum += kij * (v[j] - vi);
+                        diagonal += kij;
                     });
-                    sum += wall * nui * sb;
+                    ctx.for_ghost(i, |gh, s, _, g| {
+                        let xig = per.separation(xi, ghosts.position[gh]);
+                        let kig = mean.of(nui, nu[s]) * (2.0 * m[s] / (rhoi + rho[s]))
+                            * (-xig.dot(g))
+                            / (xig.length_squared() + eta2);
+                        let image = if no_slip {
+                            ghosts.no_slip_image(gh, v[s])
+                        } else {
+                            ghosts.mirror(gh, v[s])
+                        };
+                        sum += kig * (image - vi);
+                        // The particle's own image moves against it: twice the coefficient.
+                        diagonal += if s == i { 2.0 * kig } else { kig };
+                    });
+                    if no_slip {
+                        ctx.for_boundary(i, |b, _, g| {
+                            let xib = per.separation(xi, xb[b]);
+                            let kib = nui * vol[b] * (-xib.dot(g)) / (xib.length_squared() + eta2);
+                            sum += kib * (vb[b] - vi);
+                            diagonal += kib;
+                        });
+                    }
+                    *a += c * sum;
+                    largest = largest.max(c * diagonal);
                 }
-                *a += FACTOR * sum;
-            });
+                largest
+            })
+            .collect();
+        self.largest_diagonal = diagonals.into_iter().fold(0.0, Real::max);
         Ok(ViscosityReport::default())
     }
 
-    fn max_time_step(&self, fluid: &FluidParticles, particle_radius: Real) -> Option<Real> {
-        let nu_max = max_of(fluid.len(), |i| fluid.viscosity[i]);
-        (nu_max > 0.0).then(|| self.cfl * particle_radius * particle_radius / (8.0 * nu_max))
+    fn max_time_step(&self, _fluid: &FluidParticles, _particle_radius: Real) -> Option<Real> {
+        (self.largest_diagonal > 0.0)
+            .then(|| self.cfl * 2.0 / (self.eigenvalue_ratio * self.largest_diagonal))
     }
 }
 
@@ -199,8 +253,10 @@ impl ViscositySolver for ExplicitViscosity {
 /// `a_i += sum_j m_j alpha c h mu_ij / rho_ij grad W_ij` with
 /// `mu_ij = (v_ij . x_ij) / (|x_ij|^2 + eta^2)` for approaching pairs (`v_ij . x_ij < 0`) and
 /// zero otherwise, `rho_ij = (rho_i + rho_j) / 2`, `h` the smoothing length (half the support
-/// radius), `c` a speed of sound and `eta^2 = 0.01 h^2`. Against boundary particles the same term
-/// with the wall volume `V_b` in place of `m_j / rho_ij`, times the [`WallFriction`] factor.
+/// radius), `c` a speed of sound and `eta^2 = 0.01 h^2`. Mirror images of fluid particles across
+/// container faces take part with their mirrored velocity (the wall's kinematics: they damp
+/// the approach to a face); boundary particles of obstacles with the wall volume `V_b` in place
+/// of `m_j / rho_ij`, with no-slip walls only.
 ///
 /// On approaching pairs it is the Laplacian viscosity of [`ExplicitViscosity`] with
 /// `nu = alpha c h / (2 (d + 2))` (d = 3); it leaves separating pairs alone, so it damps
@@ -256,8 +312,9 @@ impl ViscositySolver for ArtificialViscosity {
         let h = 0.5 * nb.support_radius;
         let eta2 = 0.01 * h * h;
         let coefficient = self.alpha * self.speed_of_sound * h;
-        let wall = self.wall.factor();
+        let no_slip = self.wall == WallFriction::NoSlip;
         let per = nb.periodicity;
+        let ghosts = &nb.ghosts;
         let (x, v, m, rho) = (
             &fluid.position,
             &fluid.velocity,
@@ -285,13 +342,21 @@ impl ViscositySolver for ArtificialViscosity {
                         sum += (2.0 * m[j] / (rhoi + rho[j]) * mu) * g;
                     }
                 });
-                if wall != 0.0 {
+                ctx.for_ghost(i, |gh, s, _, g| {
+                    let xig = per.separation(xi, ghosts.position[gh]);
+                    let vx = (vi - ghosts.mirror(gh, v[s])).dot(xig);
+                    if vx < 0.0 {
+                        let mu = vx / (xig.length_squared() + eta2);
+                        sum += (2.0 * m[s] / (rhoi + rho[s]) * mu) * g;
+                    }
+                });
+                if no_slip {
                     ctx.for_boundary(i, |b, _, g| {
                         let xib = per.separation(xi, xb[b]);
                         let vx = (vi - vb[b]).dot(xib);
                         if vx < 0.0 {
                             let mu = vx / (xib.length_squared() + eta2);
-                            sum += (wall * vol[b] * mu) * g;
+                            sum += (vol[b] * mu) * g;
                         }
                     });
                 }

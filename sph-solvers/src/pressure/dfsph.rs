@@ -3,8 +3,9 @@
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector, consts::PI};
 
-use super::wall::WallPressure;
-use super::{PressureSolver, SolveReport, boundary_force, check_finite, fit, gather};
+use super::{
+    PressureSolver, SolveReport, boundary_force, check_finite, fit, gather, ghost_body_pressure,
+};
 use crate::parallel::{CHUNK, deterministic_sum, fill_pairs};
 use crate::{FluidParticles, SolverError, StepContext};
 
@@ -17,49 +18,39 @@ pub struct DfsphParams {
     /// Average `Drho/Dt` at which the divergence-free solver stops, as a fraction of
     /// `rho0 / dt` (0.001 = 0.1%).
     pub divergence_tolerance: Real,
-    /// Iterations of the constant-density solver: at least this many.
+    /// Iterations of the constant-density solver: at least this many. 0 (the default) stops
+    /// as soon as the error is within tolerance, before any iteration: a solve that always
+    /// iterates corrects density noise far below its tolerance every step, and the steps add
+    /// up (see `min_divergence_iterations`).
     pub min_density_iterations: usize,
     /// Iterations of the constant-density solver: at most this many.
     pub max_density_iterations: usize,
-    /// Iterations of the divergence-free solver: at least this many.
+    /// Iterations of the divergence-free solver: at least this many. 0 (the default) stops as
+    /// soon as the error is within tolerance. Measured on the Poiseuille channel at 40
+    /// particles across (`tests/channel.rs`): with at least one iteration every step the
+    /// solver removes half of the density rate that the shearing particle layers produce (SPH
+    /// density varies as layers slide past each other, far below the tolerance), which acts as
+    /// a drag growing with the number of steps: the centre-line speed ends 1.1% low at
+    /// `t = L^2 / nu`, against 0.02% with 0.
     pub min_divergence_iterations: usize,
     /// Iterations of the divergence-free solver: at most this many.
     pub max_divergence_iterations: usize,
-    /// Whether the divergence-free solver runs at all. Off by default, measured: in the built-in
-    /// `hydrostatic` tank at rest (`nu = 0.01`, periodic sideways) the clamped divergence
-    /// correction feeds a mode that grows with an e-folding rate of about 10 per second, from
-    /// 5e-5 m/s at 0.6 s to 3e-2 m/s at 1.6 s; without it the same tank stays below 3e-7 m/s
-    /// after 1 s (ARCHITECTURE.md has the recipe). The dam breaks run as stably without it,
-    /// with fewer pressure iterations on the benchmark (7.7 against 8.0 per step).
+    /// Whether the divergence-free solver runs (Bender & Koschier's algorithm has it; on by
+    /// default).
     pub divergence_solve: bool,
-    /// Whether both solvers start from the previous step's pressure coefficients.
+    /// Whether both solvers start from the previous step's pressures.
     pub warm_start: bool,
-    /// Particles with fewer neighbours (fluid and boundary) than this fraction of a full
+    /// Particles with fewer neighbours (fluid, images and boundary) than this fraction of a full
     /// neighbourhood (`4/3 pi h^3 / V_i`) are left out of the divergence-free solve: at the free
     /// surface a particle deficiency makes a zero divergence the wrong target.
     pub divergence_neighbor_fraction: Real,
-    /// Relaxation factor `omega` of the Jacobi updates (`kappa += omega residual alpha /
-    /// scale`). Plain Jacobi (`omega = 1`) diverges on the high-frequency modes of the SPH
-    /// pressure operator: in a periodic box with a smooth divergence-free (ABC) flow, kinetic
-    /// energy grows 8x within 300 steps at the default tolerance and 200x at 1e-5. With
-    /// `omega = 0.5, 0.6, 0.7` it decays in the same test, also at 100 iterations per step; the
-    /// default 0.7 is the fastest of these (8.7 iterations per step on the benchmark dam break
-    /// against 12.4 at 0.5).
+    /// Relaxation factor `omega` of the projected Jacobi updates
+    /// `kappa_i <- max(0, kappa_i + omega alpha_i r_i / dt^2)`. The iteration converges for
+    /// `omega < 2 / lambda_max`, `lambda_max` the largest eigenvalue of the diagonally scaled
+    /// pressure operator: 2.81 on the simple cubic lattice at `h = 2 dx`, 3.0, 3.2 and 3.4 on
+    /// that lattice jittered by 0.1, 0.2 and 0.3 dx (ARCHITECTURE.md has the analysis), so
+    /// `omega < 0.58` there. The default 0.5 keeps a margin for disordered particles.
     pub relaxation: Real,
-    /// How the pressure of boundary particles is formed.
-    pub boundary_pressure: BoundaryPressure,
-}
-
-/// The pressure a boundary particle exerts on the fluid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum BoundaryPressure {
-    /// `p_b = p_i`, mirrored from the fluid particle it pushes (MODEL.md section 5).
-    Mirrored,
-    /// `p_b` is the Shepard average of the pressures of the boundary particle's fluid
-    /// neighbours (Adami et al. 2012 without the body-force term), so that a wall carries the
-    /// pressure gradient of the fluid along it.
-    #[default]
-    Extrapolated,
 }
 
 impl Default for DfsphParams {
@@ -67,66 +58,75 @@ impl Default for DfsphParams {
         Self {
             density_tolerance: 0.0005,
             divergence_tolerance: 0.001,
-            min_density_iterations: 2,
+            min_density_iterations: 0,
             max_density_iterations: 100,
-            min_divergence_iterations: 1,
+            min_divergence_iterations: 0,
             max_divergence_iterations: 100,
-            divergence_solve: false,
+            divergence_solve: true,
             warm_start: true,
             divergence_neighbor_fraction: 0.6,
-            relaxation: 0.7,
-            boundary_pressure: BoundaryPressure::default(),
+            relaxation: 0.5,
         }
     }
 }
 
-/// Weight of the boundary in the pressure force and in the constrained density rate: the
-/// boundary pressure is mirrored from the fluid particle, `p_b = p_i`.
-const MIRROR: Real = 2.0;
-
 /// The DFSPH pressure solver (MODEL.md section 6).
 ///
-/// Coefficients `kappa_i` are kept in physical units (`kappa_i = p_i / rho_i`), so warm starts
-/// do not depend on the time step size. With a mirrored boundary pressure the boundary enters
-/// through per-particle sums computed once per step (`sum_b psi_b grad W_ib`), so the iterations
-/// touch fluid pairs only; with the extrapolated one (the default) every application of `kappa`
-/// also extrapolates it onto the wall particles and the density rate carries the adjoint wall
-/// term (see `pressure::wall`).
+/// Both solvers enforce a constraint on the predicted density of every particle: the
+/// constant-density solver `rho_i + dt R_i(v) <= rho0_i`, the divergence-free solver
+/// `R_i(v) <= 0`, with the density rate
+///
+/// `R_i(v) = sum_j m_j (v_i - v_j) . grad W_ij + sum_g m_s (v_i - M_g v_s) . grad W_ig
+///         + sum_b psi_b (v_i - v_b) . grad W_ib`
+///
+/// over fluid neighbours `j`, mirror images `g` of particles `s` across container faces
+/// (moving with the mirrored velocity `M_g v_s`) and boundary particles `b` of obstacles
+/// (`psi_b = rho0_i V_b`). `R_i` is the exact time derivative of the summed density. The
+/// pressure correction is its adjoint,
+///
+/// `dv_i = -dt (k_i F_i + sum_j m_j k_j grad W_ij + sum_g m_s k_s grad W_ig)`,
+/// `F_i = sum_j m_j grad W_ij + sum_g m_s grad W_ig + sum_b psi_b grad W_ib`,
+///
+/// with `k = p / rho^2`, so each solve is a projection in the kinetic-energy metric: it removes
+/// the compression and cannot add energy. Near an obstacle the boundary particle pushes with the
+/// fluid particle's own pressure only (the adjoint of its single term in `R_i`). The
+/// constant-density solve also applies, once, the hydrostatic part of the images' pressure (see
+/// `ghost_body_pressure`), which holds the fluid's weight up at floors.
+///
+/// Each solve is a projected Jacobi iteration on the total pressure coefficient `kappa_i =
+/// p_i / rho_i` (Bender & Koschier's `kappa`, in units independent of the time step), clamped
+/// at zero: a particle that is no longer compressed loses its pressure again, so pressure
+/// cannot ratchet up in a domain without a free surface.
 #[derive(Debug, Clone)]
 pub struct Dfsph {
     params: DfsphParams,
-    /// `rho_i / (|F + c G|^2 + sum_j |m_j grad W_ij|^2 + sum_b |psi_b grad W_ib|^2)` with
-    /// `F = sum_j m_j grad W_ij`, `G = sum_b psi_b grad W_ib`, `c = 2` for the mirrored boundary
-    /// pressure and 1 for the extrapolated one.
+    /// `rho_i / (|F_i|^2 + sum |m_j grad W_ij|^2 + sum |m_s grad W_ig|^2 + sum |psi_b grad
+    /// W_ib|^2)`.
     alpha: Vec<Real>,
-    /// Total `kappa` of the last constant-density solve (warm start).
+    /// `kappa` of the last constant-density solve (warm start).
     kappa: Vec<Real>,
-    /// Total `kappa^v` of the last divergence-free solve (warm start).
+    /// `kappa^v` of the last divergence-free solve (warm start).
     kappa_v: Vec<Real>,
-    /// Total `kappa` the constant-density solve applied in the step (warm start included).
-    applied: Vec<Real>,
-    /// Total `kappa^v` the divergence solve applied in the step (warm start included).
-    applied_v: Vec<Real>,
-    /// `kappa / rho` of the current iteration.
-    k_over_rho: Vec<Real>,
+    /// Increment `delta kappa / rho` of the current iteration.
+    increment: Vec<Real>,
     /// Per-particle residual of the current iteration.
     residual: Vec<Real>,
-    /// `F + c G`: the push of a particle's own pressure.
+    /// `F_i`: the push of a particle's own pressure.
     grad_sum: Vec<Vector>,
-    /// `c sum_b psi_b grad W_ib` (see `prepare`).
-    boundary_grad: Vec<Vector>,
-    /// `c sum_b psi_b v_b . grad W_ib` (moving walls).
+    /// `sum_b psi_b v_b . grad W_ib` (moving obstacles).
     boundary_flux: Vec<Real>,
-    /// `m_j grad W_ij` on every fluid pair of the step, aligned with the neighbour lists: the
-    /// iterations read it instead of the kernel gradient and the neighbour's mass.
+    /// `m_j grad W_ij` on every fluid pair of the step, aligned with the neighbour lists, when
+    /// particles weigh differently; empty when they all weigh the same (`uniform_mass`).
     mass_gradient: Vec<Vector>,
     /// The common particle mass when all fluid particles weigh the same: the loops then read the
-    /// kernel gradients directly and scale by it, and `mass_gradient` stays empty.
+    /// kernel gradients directly and scale by it.
     uniform_mass: Option<Real>,
     /// Whether the particle takes part in the divergence-free solve.
     divergence_active: Vec<bool>,
-    /// Extrapolated boundary pressure (empty when mirrored or without boundary).
-    walls: WallPressure,
+    /// Hydrostatic part of the images' pressure coefficients.
+    ghost_body: Vec<Real>,
+    /// Total `kappa / rho` of the step (both solves), for the boundary force.
+    total: Vec<Real>,
     boundary_force: Vector,
 }
 
@@ -169,17 +169,15 @@ impl Dfsph {
             alpha: Vec::new(),
             kappa: Vec::new(),
             kappa_v: Vec::new(),
-            k_over_rho: Vec::new(),
-            applied: Vec::new(),
-            applied_v: Vec::new(),
+            increment: Vec::new(),
             residual: Vec::new(),
             grad_sum: Vec::new(),
-            boundary_grad: Vec::new(),
             boundary_flux: Vec::new(),
             divergence_active: Vec::new(),
             mass_gradient: Vec::new(),
             uniform_mass: None,
-            walls: WallPressure::default(),
+            ghost_body: Vec::new(),
+            total: Vec::new(),
             boundary_force: Vector::ZERO,
         })
     }
@@ -194,7 +192,7 @@ impl Dfsph {
         &self.alpha
     }
 
-    /// Per-step setup: boundary sums, `alpha`, and which particles join the divergence solve.
+    /// Per-step setup: `F_i`, `alpha`, and which particles join the divergence solve.
     fn prepare(&mut self, fluid: &FluidParticles, ctx: &StepContext) {
         let n = fluid.len();
         let first = fluid.mass.first().copied().unwrap_or(0.0);
@@ -210,14 +208,12 @@ impl Dfsph {
                 mass[indices[k] as usize] * grad[k]
             });
         }
-        self.prepare_walls(fluid, ctx);
         fit(&mut self.alpha, n);
         fit(&mut self.kappa, n);
         fit(&mut self.kappa_v, n);
-        fit(&mut self.k_over_rho, n);
+        fit(&mut self.increment, n);
         fit(&mut self.residual, n);
         self.grad_sum.resize(n, Vector::ZERO);
-        self.boundary_grad.resize(n, Vector::ZERO);
         self.boundary_flux.resize(n, 0.0);
         self.divergence_active.resize(n, false);
         let h = ctx.neighborhood.support_radius;
@@ -227,16 +223,14 @@ impl Dfsph {
         let (volume, wall_velocity) = (&ctx.boundary.volume, &ctx.boundary.velocity);
         let nb = ctx.neighborhood;
         let (uniform_mass, mass_gradient) = (self.uniform_mass, &self.mass_gradient);
-        let extrapolated = self.walls.active();
         self.alpha
             .par_iter_mut()
             .zip(self.grad_sum.par_iter_mut())
-            .zip(self.boundary_grad.par_iter_mut())
             .zip(self.boundary_flux.par_iter_mut())
             .zip(self.divergence_active.par_iter_mut())
             .with_min_len(CHUNK)
             .enumerate()
-            .for_each(|(i, ((((alpha, gsum), gb), flux), active))| {
+            .for_each(|(i, (((alpha, gsum), flux), active))| {
                 let mut sum = Vector::ZERO;
                 let mut sum_sq = 0.0;
                 let (_, gradients, scale) = pairs_of(uniform_mass, mass_gradient, i, ctx);
@@ -246,42 +240,30 @@ impl Dfsph {
                 });
                 sum *= scale;
                 sum_sq *= scale * scale;
-                let mut b_sum = Vector::ZERO;
+                let mut ghosts = 0;
+                ctx.for_ghost(i, |_, s, _, g| {
+                    let mg = mass[s] * g;
+                    sum += mg;
+                    sum_sq += mg.length_squared();
+                    ghosts += 1;
+                });
                 let mut b_flux = 0.0;
                 ctx.for_boundary(i, |b, _, g| {
                     let pg = rest[i] * volume[b] * g;
-                    b_sum += pg;
+                    sum += pg;
                     sum_sq += pg.length_squared();
                     b_flux += pg.dot(wall_velocity[b]);
                 });
-                // Extrapolated boundary pressure: the single Akinci term with the particle's
-                // own k_i, the wall particles' extrapolated k_b added in `apply`, and the
-                // adjoint wall term in the density rate. Mirrored boundary pressure (p_b = p_i,
-                // rho_b = rho_i, MODEL.md section 5) doubles the boundary term of the pressure
-                // force: dv_i = -dt k_i (F + 2G) - dt sum_j m_j k_j grad W_ij, with F = sum_j
-                // m_j grad W_ij and G = sum_b psi_b grad W_ib. (With the single Akinci term a
-                // particle of the first layer over a lattice wall, where F + G vanishes, can
-                // hold the fluid above only by its own pressure growing: measured, 1.8 times
-                // the hydrostatic pressure along walls and 3 times in corners.) The density
-                // rate the solvers constrain counts the boundary with the same factor, so that
-                // the velocity update is the adjoint of the constraint: the correction is then
-                // an orthogonal projection and cannot add kinetic energy (with the plain rate
-                // it is oblique, and a closed tank at rest heats up to metres per second). At
-                // rest both rates vanish and the solution is the mirrored hydrostatic
-                // pressure. The diagonal is |F + 2G|^2 + sum_j |m_j grad W_ij|^2 (+ the
-                // boundary terms of the squared sum, as MODEL.md asks).
-                let factor = if extrapolated { 1.0 } else { MIRROR };
-                let push = sum + factor * b_sum;
-                let denom = push.length_squared() + sum_sq;
+                let denom = sum.length_squared() + sum_sq;
                 *alpha = if denom > Real::MIN_POSITIVE {
                     rho[i] / denom
                 } else {
                     0.0
                 };
-                *gsum = push;
-                *gb = factor * b_sum;
-                *flux = factor * b_flux;
+                *gsum = sum;
+                *flux = b_flux;
                 let count = nb.fluid.count(i)
+                    + ghosts
                     + if ctx.with_boundary() {
                         nb.boundary.count(i)
                     } else {
@@ -290,53 +272,24 @@ impl Dfsph {
                 let full = sphere * rest[i] / mass[i];
                 *active = count as Real >= fraction * full;
             });
+        ghost_body_pressure(fluid, ctx, &mut self.ghost_body);
     }
 
-    /// Builds the extrapolated boundary pressure of the step, if the solver uses it.
-    fn prepare_walls(&mut self, fluid: &FluidParticles, ctx: &StepContext) {
-        if self.params.boundary_pressure == BoundaryPressure::Extrapolated {
-            self.walls.prepare(fluid, ctx);
-        } else {
-            self.walls.clear();
-        }
-    }
-
-    /// Updates the wall inflow `U_b` for `velocity` (extrapolated boundary pressure only).
-    fn update_wall_inflow(&mut self, velocity: &[Vector], ctx: &StepContext) {
-        if self.walls.active() {
-            self.walls.inflow(velocity, ctx);
-        }
-    }
-
-    /// `v_i -= dt sum_b k^g_b psi_b grad W_ib`: the body-force part of the extrapolated boundary
-    /// pressure, applied once per constant-density solve (it does not scale with the
-    /// iterations' increments).
-    fn apply_wall_body_force(&self, velocity: &mut [Vector], ctx: &StepContext) {
-        let dt = ctx.dt;
-        let walls = &self.walls;
-        velocity
-            .par_iter_mut()
-            .with_min_len(CHUNK)
-            .enumerate()
-            .for_each(|(i, v)| *v -= dt * walls.push_at(i, &walls.body, ctx));
-    }
-
-    /// The constrained density rate `sum_j m_j (v_i - v_j) . grad W_ij + 2 sum_b psi_b (v_i - v_b)
-    /// . grad W_ib` (mirrored boundary, see `prepare`).
+    /// The density rate `R_i(v)` (see the type's documentation).
     #[inline(always)]
-    fn density_rate(&self, i: usize, velocity: &[Vector], ctx: &StepContext) -> Real {
+    fn density_rate(&self, i: usize, velocity: &[Vector], mass: &[Real], ctx: &StepContext) -> Real {
         let vi = velocity[i];
         let (neighbors, gradients, scale) = self.fluid_pairs(i, ctx);
         let mut s = 0.0;
         for (&j, &g) in neighbors.iter().zip(gradients) {
-            s += (vi - velocity[j as usize]).dot(g);
+            s -= velocity[j as usize].dot(g);
         }
         s *= scale;
-        s += vi.dot(self.boundary_grad[i]) - self.boundary_flux[i];
-        if self.walls.active() {
-            s += self.walls.inflow_at(i, ctx);
-        }
-        s
+        let ghosts = &ctx.neighborhood.ghosts;
+        ctx.for_ghost(i, |g, src, _, grad| {
+            s -= mass[src] * ghosts.mirror(g, velocity[src]).dot(grad);
+        });
+        s + vi.dot(self.grad_sum[i]) - self.boundary_flux[i]
     }
 
     /// The fluid neighbours of `i`, per pair a vector `g_ij` and a factor `s` with
@@ -351,50 +304,56 @@ impl Dfsph {
         pairs_of(self.uniform_mass, &self.mass_gradient, i, ctx)
     }
 
-    /// `v_i -= dt (k_i sum_grad_i + sum_j m_j k_j grad W_ij)` with `k = kappa / rho`.
-    fn apply(&mut self, velocity: &mut [Vector], k: &[Real], ctx: &StepContext) {
-        let dt = ctx.dt;
-        let extrapolated = self.walls.active();
-        if extrapolated {
-            self.walls.extrapolate(k, false);
-        }
-        let this = &*self;
-        let gsum = &this.grad_sum;
+    /// `v_i -= dt sum_g m_s b_g grad W_ig`: the hydrostatic part of the images' pressure,
+    /// applied once per constant-density solve (it does not depend on the iterations).
+    fn apply_image_weight(&self, velocity: &mut [Vector], mass: &[Real], ctx: &StepContext) {
+        let (dt, body) = (ctx.dt, &self.ghost_body);
         velocity
             .par_iter_mut()
             .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, v)| {
-                let (neighbors, gradients, scale) = this.fluid_pairs(i, ctx);
+                let mut dv = Vector::ZERO;
+                ctx.for_ghost(i, |g, s, _, grad| dv += (mass[s] * body[g]) * grad);
+                *v -= dt * dv;
+            });
+    }
+
+    /// `v_i -= dt (k_i F_i + sum_j m_j k_j grad W_ij + sum_g m_s k_s grad W_ig)` for pressure
+    /// coefficients `k`.
+    fn apply(&self, velocity: &mut [Vector], mass: &[Real], k: &[Real], ctx: &StepContext) {
+        let dt = ctx.dt;
+        let gsum = &self.grad_sum;
+        velocity
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, v)| {
+                let (neighbors, gradients, scale) = self.fluid_pairs(i, ctx);
                 let mut fluid_part = Vector::ZERO;
                 for (&j, &g) in neighbors.iter().zip(gradients) {
                     fluid_part += k[j as usize] * g;
                 }
                 let mut dv = k[i] * gsum[i] + scale * fluid_part;
-                if extrapolated {
-                    dv += this.walls.push_at(i, &this.walls.k, ctx);
-                }
+                ctx.for_ghost(i, |_, s, _, grad| dv += (mass[s] * k[s]) * grad);
                 *v -= dt * dv;
             });
     }
-}
 
-impl Dfsph {
-    /// Jacobi iterations shared by both solvers (Bender & Koschier).
+    /// Projected Jacobi iterations shared by both solvers.
     ///
-    /// `source(i)` is the residual of particle `i` (predicted density minus rest density, or the
-    /// density rate), `None` for particles left out. Only compression is corrected: the
-    /// residual is clamped at zero, so the free surface feels no tension. `scale = dt^2`
-    /// (density) or `dt` (divergence) turns a residual into a `kappa` increment
-    /// `residual alpha / scale`, which is added to `kappa`. Returns the iterations and the final
-    /// average residual relative to the rest density.
+    /// `source(this, i, fluid)` is the residual of particle `i` for the current velocities
+    /// (predicted density minus rest density, or the density rate), `None` for particles left
+    /// out (their `kappa` stays zero). `scale = dt^2` (density) or `dt` (divergence) turns a
+    /// residual into a `kappa` increment `omega residual alpha / scale`; the total `kappa` is
+    /// clamped at zero. Only compression counts towards the error. Returns the iterations and
+    /// the final average residual relative to the rest density.
     #[allow(clippy::too_many_arguments)]
     fn iterate(
         &mut self,
         fluid: &mut FluidParticles,
         ctx: &StepContext,
         kappa: &mut [Real],
-        k: &mut Vec<Real>,
         scale: Real,
         target: Real,
         min_iterations: usize,
@@ -403,9 +362,9 @@ impl Dfsph {
     ) -> (usize, Real) {
         let n = fluid.len();
         let omega = self.params.relaxation;
+        let mut increment = std::mem::take(&mut self.increment);
         let mut iterations = 0;
-        loop {
-            self.update_wall_inflow(&fluid.velocity, ctx);
+        let error = loop {
             {
                 let f = &*fluid;
                 let rho = &f.density;
@@ -413,13 +372,22 @@ impl Dfsph {
                 let this = &*self;
                 residual
                     .par_iter_mut()
-                    .zip(k.par_iter_mut())
+                    .zip(increment.par_iter_mut())
+                    .zip(kappa.par_iter_mut())
                     .with_min_len(CHUNK)
                     .enumerate()
-                    .for_each(|(i, (r, k))| {
-                        let e = source(this, i, f).unwrap_or(0.0).max(0.0);
-                        *k = omega * e * this.alpha[i] / scale / rho[i];
-                        *r = e;
+                    .for_each(|(i, ((r, dk), kappa))| match source(this, i, f) {
+                        Some(e) => {
+                            let next = (*kappa + omega * e * this.alpha[i] / scale).max(0.0);
+                            *dk = (next - *kappa) / rho[i];
+                            *kappa = next;
+                            *r = e.max(0.0);
+                        }
+                        None => {
+                            *dk = -*kappa / rho[i];
+                            *kappa = 0.0;
+                            *r = 0.0;
+                        }
                     });
                 self.residual = residual;
             }
@@ -427,16 +395,20 @@ impl Dfsph {
             let residual = &self.residual;
             let error = deterministic_sum(n, |i| residual[i] / rest[i]) / n as Real;
             if (error <= target && iterations >= min_iterations) || iterations >= max_iterations {
-                return (iterations, error);
+                // The increments computed with this residual are not applied: undo them.
+                let rho = &fluid.density;
+                kappa
+                    .par_iter_mut()
+                    .zip(increment.par_iter())
+                    .enumerate()
+                    .for_each(|(i, (kappa, dk))| *kappa -= dk * rho[i]);
+                break error;
             }
-            kappa
-                .par_iter_mut()
-                .zip(k.par_iter())
-                .zip(fluid.density.par_iter())
-                .for_each(|((kappa, k), rho)| *kappa += k * rho);
-            self.apply(&mut fluid.velocity, k, ctx);
+            self.apply(&mut fluid.velocity, &fluid.mass, &increment, ctx);
             iterations += 1;
-        }
+        };
+        self.increment = increment;
+        (iterations, error)
     }
 }
 
@@ -459,6 +431,52 @@ fn pairs_of<'s>(
     }
 }
 
+impl Dfsph {
+    /// Applies the previous step's `kappa` as the starting pressure, only to the particles that
+    /// the current velocities compress (`source > 0` before any pressure acts): elsewhere it
+    /// would push apart particles that no longer need it, and with a solve that stops as soon
+    /// as the error is within tolerance, it would stay applied step after step.
+    fn warm_start(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+        divergence: bool,
+        source: impl Fn(&Self, usize, &FluidParticles) -> Option<Real> + Sync,
+    ) {
+        let mut kappa = std::mem::take(if divergence {
+            &mut self.kappa_v
+        } else {
+            &mut self.kappa
+        });
+        if self.params.warm_start {
+            let mut k = std::mem::take(&mut self.increment);
+            {
+                let f = &*fluid;
+                let this = &*self;
+                k.par_iter_mut()
+                    .zip(kappa.par_iter_mut())
+                    .with_min_len(CHUNK)
+                    .enumerate()
+                    .for_each(|(i, (k, kappa))| {
+                        if !source(this, i, f).is_some_and(|e| e > 0.0) {
+                            *kappa = 0.0;
+                        }
+                        *k = *kappa / f.density[i];
+                    });
+            }
+            self.apply(&mut fluid.velocity, &fluid.mass, &k, ctx);
+            self.increment = k;
+        } else {
+            kappa.iter_mut().for_each(|k| *k = 0.0);
+        }
+        if divergence {
+            self.kappa_v = kappa;
+        } else {
+            self.kappa = kappa;
+        }
+    }
+}
+
 impl PressureSolver for Dfsph {
     fn name(&self) -> &'static str {
         "dfsph"
@@ -474,56 +492,25 @@ impl PressureSolver for Dfsph {
         let n = fluid.len();
         if !self.params.divergence_solve || n == 0 {
             self.kappa_v.iter_mut().for_each(|k| *k = 0.0);
-            self.applied_v.clear();
             return Ok(SolveReport::default());
         }
         let dt = ctx.dt;
+        let source = |this: &Self, i: usize, f: &FluidParticles| {
+            this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, &f.mass, ctx))
+        };
+        self.warm_start(fluid, ctx, true, source);
         let mut kappa_v = std::mem::take(&mut self.kappa_v);
-        let mut k = std::mem::take(&mut self.k_over_rho);
-        // Warm start with half of the previous step's solution (Bender & Koschier 2017), only
-        // where the fluid is still being compressed: elsewhere it would push apart particles
-        // that already separate, and the iterations (which only add pressure) could not take
-        // it back. The stored value is then this step's increments alone, as in
-        // SPlisHSPlasH, so that pressure cannot ratchet up from step to step.
-        let mut applied = std::mem::take(&mut self.applied_v);
-        applied.clear();
-        applied.resize(n, 0.0);
-        if self.params.warm_start {
-            self.update_wall_inflow(&fluid.velocity, ctx);
-            let (velocity, rho) = (&fluid.velocity, &fluid.density);
-            let this = &*self;
-            k.par_iter_mut()
-                .zip(applied.par_iter_mut())
-                .zip(kappa_v.par_iter())
-                .with_min_len(CHUNK)
-                .enumerate()
-                .for_each(|(i, ((k, a), kv))| {
-                    let compressing =
-                        this.divergence_active[i] && this.density_rate(i, velocity, ctx) > 0.0;
-                    *a = if compressing { 0.5 * kv } else { 0.0 };
-                    *k = *a / rho[i];
-                });
-            self.apply(&mut fluid.velocity, &k, ctx);
-        }
-        kappa_v.iter_mut().for_each(|kv| *kv = 0.0);
         let (iterations, error) = self.iterate(
             fluid,
             ctx,
             &mut kappa_v,
-            &mut k,
             dt,
             self.params.divergence_tolerance / dt,
             self.params.min_divergence_iterations,
             self.params.max_divergence_iterations,
-            |this, i, f| this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, ctx)),
+            source,
         );
-        applied
-            .par_iter_mut()
-            .zip(kappa_v.par_iter())
-            .for_each(|(a, kv)| *a += kv);
-        self.applied_v = applied;
         self.kappa_v = kappa_v;
-        self.k_over_rho = k;
         Ok(SolveReport {
             iterations,
             error: error * dt,
@@ -540,78 +527,46 @@ impl PressureSolver for Dfsph {
             return Ok(SolveReport::default());
         }
         let dt = ctx.dt;
+        if ctx.neighborhood.with_ghosts() {
+            self.apply_image_weight(&mut fluid.velocity, &fluid.mass, ctx);
+        }
+        let source = |this: &Self, i: usize, f: &FluidParticles| {
+            let rate = this.density_rate(i, &f.velocity, &f.mass, ctx);
+            Some(f.density[i] + dt * rate - f.rest_density[i])
+        };
+        self.warm_start(fluid, ctx, false, source);
         let mut kappa = std::mem::take(&mut self.kappa);
-        let mut k = std::mem::take(&mut self.k_over_rho);
-        // Warm start as in the divergence solve (full previous increments, compressing
-        // particles only); `applied` keeps what the warm start contributed to the pressure.
-        let mut applied = std::mem::take(&mut self.applied);
-        applied.clear();
-        applied.resize(n, 0.0);
-        if self.walls.active() {
-            self.apply_wall_body_force(&mut fluid.velocity, ctx);
-        }
-        if self.params.warm_start {
-            self.update_wall_inflow(&fluid.velocity, ctx);
-            let (velocity, rho, rest) = (&fluid.velocity, &fluid.density, &fluid.rest_density);
-            let this = &*self;
-            k.par_iter_mut()
-                .zip(applied.par_iter_mut())
-                .zip(kappa.par_iter())
-                .with_min_len(CHUNK)
-                .enumerate()
-                .for_each(|(i, ((k, a), kappa))| {
-                    let predicted = rho[i] + dt * this.density_rate(i, velocity, ctx);
-                    *a = if predicted > rest[i] { *kappa } else { 0.0 };
-                    *k = *a / rho[i];
-                });
-            self.apply(&mut fluid.velocity, &k, ctx);
-        }
-        kappa.iter_mut().for_each(|kv| *kv = 0.0);
         let (iterations, error) = self.iterate(
             fluid,
             ctx,
             &mut kappa,
-            &mut k,
             dt * dt,
             self.params.density_tolerance,
             self.params.min_density_iterations,
             self.params.max_density_iterations,
-            |this, i, f| {
-                let rate = this.density_rate(i, &f.velocity, ctx);
-                Some(f.density[i] + dt * rate - f.rest_density[i])
-            },
+            source,
         );
-        // Pressure applied in this step: p_i = (warm start + increments) rho_i.
-        applied
-            .par_iter_mut()
-            .zip(kappa.par_iter())
-            .for_each(|(a, kappa)| *a += kappa);
+        self.kappa = kappa;
+        // Pressure applied in this step by the constant-density solve: p_i = kappa_i rho_i.
         let rho = &fluid.density;
         fluid
             .pressure
             .par_iter_mut()
-            .zip(applied.par_iter())
+            .zip(self.kappa.par_iter())
             .enumerate()
-            .for_each(|(i, (p, a))| *p = a * rho[i]);
+            .for_each(|(i, (p, kappa))| *p = kappa * rho[i]);
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
-        let with_v = self.applied_v.len() == n;
-        // The iteration buffer `k` is free now: it takes the step's total k = kappa / rho.
-        let total = &mut k;
-        let applied_v = &self.applied_v;
+        // The wall force of the step: both solves' coefficients and the images' hydrostatic part.
+        let with_v = self.params.divergence_solve && self.kappa_v.len() == n;
+        let mut total = std::mem::take(&mut self.total);
+        total.clear();
+        total.resize(n, 0.0);
+        let (kappa, kappa_v) = (&self.kappa, &self.kappa_v);
         total.par_iter_mut().enumerate().for_each(|(i, t)| {
-            *t = (applied[i] + if with_v { applied_v[i] } else { 0.0 }) / rho[i];
+            *t = (kappa[i] + if with_v { kappa_v[i] } else { 0.0 }) / rho[i];
         });
-        let total = &*total;
-        let wall = if self.walls.active() {
-            self.walls.extrapolate(total, true);
-            Some(self.walls.k.as_slice())
-        } else {
-            None
-        };
-        self.boundary_force = boundary_force(fluid, ctx, wall, |i| total[i]);
-        self.applied = applied;
-        self.kappa = kappa;
-        self.k_over_rho = k;
+        self.boundary_force = boundary_force(fluid, ctx, &total, Some(&self.ghost_body), 1.0);
+        self.total = total;
         Ok(SolveReport { iterations, error })
     }
 

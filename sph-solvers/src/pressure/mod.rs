@@ -1,10 +1,9 @@
 //! Pressure solvers: the [`PressureSolver`] trait, [`Wcsph`] and [`Dfsph`].
 
 mod dfsph;
-mod wall;
 mod wcsph;
 
-pub use dfsph::{BoundaryPressure, Dfsph, DfsphParams};
+pub use dfsph::{Dfsph, DfsphParams};
 pub use wcsph::{Wcsph, WcsphParams};
 
 use sph_kernels::math::{Real, Vector};
@@ -93,39 +92,70 @@ pub(crate) fn check_finite(
     }
 }
 
-/// `sum_i m_i sum_b (k_i + k_b) rho0_i V_b grad W_ib`: the force on the boundary of pressure
-/// coefficients `k_i` (`p_i / rho_i^2` for WCSPH, `kappa_i / rho_i` for DFSPH). The boundary
-/// particles' own coefficients `k_b` are `wall[b]`, or without `wall` mirrored from the fluid
-/// (`k_b = k_i`).
+/// The hydrostatic part of the pressure coefficient of every mirror image:
+/// `max(0, g . (x_g - x_s)) / rho0_s`, the pressure difference of a resting fluid between the
+/// image and its source, in units of `p / rho^2`. Added to the image's mirrored coefficient, it
+/// continues the fluid's weight across the face, so that the first fluid layer above a floor is
+/// held up by the same pressure gradient as the bulk; clamped at zero, so that a face above the
+/// fluid (a lid) never pulls. Fills `out` (one entry per ghost).
+pub(crate) fn ghost_body_pressure(fluid: &FluidParticles, ctx: &StepContext, out: &mut Vec<Real>) {
+    use rayon::prelude::*;
+    let ghosts = &ctx.neighborhood.ghosts;
+    out.clear();
+    out.resize(ghosts.len(), 0.0);
+    let g = ctx.body_force;
+    if g == Vector::ZERO {
+        return;
+    }
+    let per = ctx.neighborhood.periodicity;
+    let (x, rest) = (&fluid.position, &fluid.rest_density);
+    out.par_iter_mut()
+        .with_min_len(crate::parallel::CHUNK)
+        .enumerate()
+        .for_each(|(k, b)| {
+            let s = ghosts.source[k] as usize;
+            *b = g.dot(per.separation(ghosts.position[k], x[s])).max(0.0) / rest[s];
+        });
+}
+
+/// The pressure force (N) the fluid exerts on all walls: minus the wall part of the fluid's
+/// pressure acceleration, for pressure coefficients `k_i = p_i / rho_i^2`:
+/// `sum_i m_i [sum_g m_s (k_i + k_s + b_g) grad W_ig + c k_i sum_b rho0_i V_b grad W_ib]`,
+/// with `b_g` the hydrostatic part of the image's coefficient (`body`, one per ghost, or none)
+/// and `c` the weight of the boundary particles' own pressure (`akinci_factor`: 2 for a
+/// pressure mirrored from the fluid particle, 1 for the constraint-consistent DFSPH coupling).
 pub(crate) fn boundary_force(
     fluid: &FluidParticles,
     ctx: &StepContext,
-    wall: Option<&[Real]>,
-    k: impl Fn(usize) -> Real + Sync,
+    k: &[Real],
+    body: Option<&[Real]>,
+    akinci_factor: Real,
 ) -> Vector {
-    if !ctx.with_boundary() {
+    use rayon::prelude::*;
+    let nb = ctx.neighborhood;
+    if !ctx.with_boundary() && !nb.with_ghosts() {
         return Vector::ZERO;
     }
-    let volume = &ctx.boundary.volume;
-    let parts: Vec<Vector> = {
-        use rayon::prelude::*;
-        let n = fluid.len();
-        (0..n.div_ceil(crate::parallel::CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut f = Vector::ZERO;
-                for i in c * crate::parallel::CHUNK..((c + 1) * crate::parallel::CHUNK).min(n) {
-                    let ki = k(i);
-                    let mut g = Vector::ZERO;
-                    ctx.for_boundary(i, |b, _, grad| {
-                        let kb = wall.map_or(ki, |w| w[b]);
-                        g += ((ki + kb) * volume[b]) * grad;
-                    });
-                    f += fluid.mass[i] * fluid.rest_density[i] * g;
-                }
-                f
-            })
-            .collect()
-    };
+    let (volume, mass, rest) = (&ctx.boundary.volume, &fluid.mass, &fluid.rest_density);
+    let n = fluid.len();
+    let chunk = crate::parallel::CHUNK;
+    let parts: Vec<Vector> = (0..n.div_ceil(chunk))
+        .into_par_iter()
+        .map(|c| {
+            let mut f = Vector::ZERO;
+            for i in c * chunk..((c + 1) * chunk).min(n) {
+                let mut fi = Vector::ZERO;
+                ctx.for_ghost(i, |g, s, _, grad| {
+                    let b = body.map_or(0.0, |b| b[g]);
+                    fi += (mass[s] * (k[i] + k[s] + b)) * grad;
+                });
+                let mut gb = Vector::ZERO;
+                ctx.for_boundary(i, |b, _, grad| gb += volume[b] * grad);
+                fi += (akinci_factor * k[i] * rest[i]) * gb;
+                f += mass[i] * fi;
+            }
+            f
+        })
+        .collect();
     parts.into_iter().fold(Vector::ZERO, |a, b| a + b)
 }

@@ -3,8 +3,7 @@
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
-use super::wall::WallPressure;
-use super::{BoundaryPressure, PressureSolver, SolveReport, boundary_force, check_finite};
+use super::{PressureSolver, SolveReport, boundary_force, check_finite, ghost_body_pressure};
 use crate::{FluidParticles, SolverError, StepContext};
 
 /// Parameters of [`Wcsph`].
@@ -16,8 +15,6 @@ pub struct WcsphParams {
     pub exponent: Real,
     /// Acoustic CFL factor: `dt <= cfl * 2r / c_s`.
     pub acoustic_cfl: Real,
-    /// How the pressure of boundary particles is formed.
-    pub boundary_pressure: BoundaryPressure,
 }
 
 impl Default for WcsphParams {
@@ -26,22 +23,27 @@ impl Default for WcsphParams {
             speed_of_sound: 30.0,
             exponent: 7.0,
             acoustic_cfl: 0.4,
-            boundary_pressure: BoundaryPressure::default(),
         }
     }
 }
 
 /// WCSPH: `p_i = rho0 c_s^2 / 7 ((rho_i / rho0)^7 - 1)`, clamped at zero (MODEL.md section 6),
-/// and `a_i = - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_ij - sum_b psi_b (p_i / rho_i^2 +
-/// p_b / rho_b^2) grad W_ib`, with the boundary pressure extrapolated from the fluid (see
-/// [`BoundaryPressure`]) or mirrored (`p_b = p_i`).
+/// and with `k = p / rho^2`
+///
+/// `a_i = - sum_j m_j (k_i + k_j) grad W_ij - sum_g m_s (k_i + k_s + b_g) grad W_ig
+///        - sum_b psi_b 2 k_i grad W_ib`:
+///
+/// fluid neighbours `j`; mirror images `g` of particles `s` across container faces, whose
+/// pressure is their source's plus the hydrostatic difference `b_g` (see `ghost_body_pressure`);
+/// boundary particles `b` of obstacles, whose pressure is mirrored from the fluid particle
+/// (`p_b = p_i`, Akinci et al. 2012), so that a uniform pressure exerts no force next to them.
 #[derive(Debug, Clone)]
 pub struct Wcsph {
     params: WcsphParams,
     /// `p_i / rho_i^2` of the step.
     p_over_rho2: Vec<Real>,
-    /// Extrapolated boundary pressure (empty when mirrored or without boundary).
-    walls: WallPressure,
+    /// Hydrostatic part of the mirror images' pressure coefficients.
+    ghost_body: Vec<Real>,
     boundary_force: Vector,
 }
 
@@ -55,7 +57,7 @@ impl Wcsph {
         Ok(Self {
             params,
             p_over_rho2: Vec::new(),
-            walls: WallPressure::default(),
+            ghost_body: Vec::new(),
             boundary_force: Vector::ZERO,
         })
     }
@@ -103,16 +105,8 @@ impl PressureSolver for Wcsph {
         ctx: &StepContext,
     ) -> Result<SolveReport, SolverError> {
         let dt = ctx.dt;
-        if self.params.boundary_pressure == BoundaryPressure::Extrapolated {
-            self.walls.prepare(fluid, ctx);
-            if self.walls.active() {
-                self.walls.extrapolate(&self.p_over_rho2, true);
-            }
-        } else {
-            self.walls.clear();
-        }
-        let k = &self.p_over_rho2;
-        let walls = &self.walls;
+        ghost_body_pressure(fluid, ctx, &mut self.ghost_body);
+        let (k, body) = (&self.p_over_rho2, &self.ghost_body);
         let (mass, rest, volume) = (&fluid.mass, &fluid.rest_density, &ctx.boundary.volume);
         fluid
             .velocity
@@ -122,18 +116,14 @@ impl PressureSolver for Wcsph {
             .for_each(|(i, v)| {
                 let mut a = Vector::ZERO;
                 ctx.for_fluid(i, |j, _, g| a -= mass[j] * (k[i] + k[j]) * g);
+                ctx.for_ghost(i, |gh, s, _, g| a -= mass[s] * (k[i] + k[s] + body[gh]) * g);
                 let mut gb = Vector::ZERO;
                 ctx.for_boundary(i, |b, _, g| gb += volume[b] * g);
-                if walls.active() {
-                    a -= rest[i] * k[i] * gb + walls.push_at(i, &walls.k, ctx);
-                } else {
-                    // Mirrored boundary pressure: p_i/rho_i^2 + p_b/rho_b^2 = 2 p_i/rho_i^2.
-                    a -= 2.0 * rest[i] * k[i] * gb;
-                }
+                // Boundary pressure mirrored from the fluid particle: k_i + k_b = 2 k_i.
+                a -= 2.0 * rest[i] * k[i] * gb;
                 *v += dt * a;
             });
-        let wall = walls.active().then_some(walls.k.as_slice());
-        self.boundary_force = boundary_force(fluid, ctx, wall, |i| k[i]);
+        self.boundary_force = boundary_force(fluid, ctx, k, Some(body), 2.0);
         Ok(SolveReport::default())
     }
 
