@@ -65,8 +65,49 @@ impl Walls {
     }
 }
 
-/// Where the lattice lines of one axis lie: the fluid lattice inside the box, then the wall
-/// layers outside each face that has a wall.
+/// Leftover, in spacings, above which the slab between the last fluid lattice cell and the
+/// `max` face gets a lattice line of its own.
+///
+/// Below it the line is left out, so that sizes within round-off (or a little more) of a
+/// multiple of the spacing keep the plain lattice: without the line a point of the slab is at
+/// most `(1 + EXTRA_LINE_THRESHOLD) / 2 = 0.525` spacings from the lines on either side of it
+/// at a wall, and `0.5 + EXTRA_LINE_THRESHOLD = 0.55` spacings from the last line at an open
+/// face.
+const EXTRA_LINE_THRESHOLD: Real = 0.05;
+
+/// The lines of one axis inside the box (the tangential lines of the walls on the other
+/// axes): the fluid lattice cells that fit, and where the extra line of the leftover slab lies,
+/// if there is one.
+struct InteriorLines {
+    /// Fluid lattice cells `[min + i spacing, min + (i + 1) spacing]` that fit inside
+    /// `[min, max]` (a float, so that absurd sizes can be refused before allocating).
+    cells: Real,
+    /// The centre of the leftover slab `[min + cells spacing, max]`, when it gets a line.
+    extra: Option<Real>,
+}
+
+impl InteriorLines {
+    fn new(min: Real, max: Real, spacing: Real, walled: bool) -> Self {
+        // The tolerance keeps sizes that are multiples of the spacing exact despite round-off.
+        let cells = ((max - min) / spacing + ROUNDING).floor().max(0.0);
+        let slab = min + cells * spacing;
+        // An axis without walls and too thin for a cell still needs one line, or the walls on
+        // the other axes would have nothing to stand on.
+        let needed = max - slab > EXTRA_LINE_THRESHOLD * spacing || (cells == 0.0 && !walled);
+        Self {
+            cells,
+            extra: needed.then_some(0.5 * (slab + max)),
+        }
+    }
+
+    /// How many lines lie inside the box.
+    fn count(&self) -> Real {
+        self.cells + if self.extra.is_some() { 1.0 } else { 0.0 }
+    }
+}
+
+/// Where the lattice lines of one axis lie: the lines inside the box, then the wall layers
+/// outside each face that has a wall.
 struct AxisLattice {
     /// Coordinates, ascending.
     coords: Vec<Real>,
@@ -92,11 +133,13 @@ impl AxisLattice {
                 side.push(1);
             }
         }
-        // Fluid lattice lines min + (i + 0.5) spacing that fit inside the box; the tolerance
-        // keeps sizes that are multiples of the spacing exact despite round-off.
-        let cells = ((max - min) / spacing + ROUNDING).floor().max(0.0) as usize;
-        for i in 0..cells {
+        let interior = InteriorLines::new(min, max, spacing, wall_min || wall_max);
+        for i in 0..interior.cells as usize {
             coords.push(min + (i as Real + 0.5) * spacing);
+            side.push(0);
+        }
+        if let Some(x) = interior.extra {
+            coords.push(x);
             side.push(0);
         }
         if wall_max {
@@ -121,10 +164,25 @@ impl AxisLattice {
 /// Normals: the inward normal of the face (pointing into the fluid); on edges and corners the
 /// normalised sum of the inward normals of the faces the particle lies beyond.
 ///
-/// If an edge of `inner` is not an integer multiple of `spacing`, the lattice still starts at
-/// `inner.min` and the wall at `inner.max` keeps its distance to that face, so the last gap on
-/// that axis lies between `spacing` and `2 spacing`; no two particles are ever closer than
-/// `spacing`.
+/// # Sizes that are not multiples of the spacing
+///
+/// The lattice still starts at `inner.min` and every wall layer keeps its depth outside its
+/// face, so on an axis whose edge is `c spacing + g` (`0 < g < spacing`) a slab of width `g`
+/// is left between the last fluid lattice cell and the `max` face. When `g` exceeds a twentieth
+/// of the spacing, the walls on the other axes get one extra tangential line at the slab's
+/// centre, `inner.max - g / 2`: it is `(spacing + g) / 2` (between 0.525 and 1 spacing) from
+/// the last lattice line and from the first wall layer at `max`, and `g / 2` from an open `max`
+/// face. (An axis thinner than a spacing has no lattice cell; its slab is the whole edge, and
+/// an axis without walls gets its centre line in any case.) As a result:
+///
+/// - every point of a walled face, its edges and corners included, is within 0.55 spacings,
+///   along each tangential axis, of a particle of the face's first layer (0.5 on multiples);
+/// - no two particles are closer than half a spacing (one spacing on multiples);
+/// - when every edge is a multiple of the spacing (up to round-off), no extra line is added
+///   and the walls are the plain lattice above.
+///
+/// The extra line makes the walls denser than the lattice near that slab: a uniform lattice
+/// volume `spacing^3` overestimates the wall there.
 ///
 /// The particles are ordered by x, then y, then z lattice line; volumes are zero and velocities
 /// zero.
@@ -143,14 +201,15 @@ pub fn box_container(
         });
     }
     let mut lines: Real = 1.0;
-    let mut cells: Real = 1.0;
+    let mut interior: Real = 1.0;
     for a in 0..3 {
-        let c = ((inner.max[a] - inner.min[a]) / spacing).floor();
+        let walled = walls.min[a] || walls.max[a];
+        let n = InteriorLines::new(inner.min[a], inner.max[a], spacing, walled).count();
         let walls_on = (walls.min[a] as usize + walls.max[a] as usize) as Real;
-        lines *= c + walls_on * layers as Real;
-        cells *= c;
+        lines *= n + walls_on * layers as Real;
+        interior *= n;
     }
-    check_count("box container", lines - cells)?;
+    check_count("box container", lines - interior)?;
     let axes: [AxisLattice; 3] = std::array::from_fn(|a| {
         AxisLattice::new(
             inner.min[a],

@@ -376,12 +376,7 @@ mod tests {
     fn unit_box() -> MirrorWalls {
         let mut w = MirrorWalls::new();
         w.push(
-            MirrorBox::new(
-                Aabb::new(Vector::ZERO, Vector::ONE),
-                Walls::ALL,
-                [false; 3],
-            )
-            .unwrap(),
+            MirrorBox::new(Aabb::new(Vector::ZERO, Vector::ONE), Walls::ALL, [false; 3]).unwrap(),
         );
         w
     }
@@ -444,9 +439,13 @@ mod tests {
 
     #[test]
     fn moving_faces_must_move_tangentially() {
-        let b = MirrorBox::new(Aabb::new(Vector::ZERO, Vector::ONE), Walls::ALL, [false; 3])
-            .unwrap();
-        assert!(b.clone().with_face_velocity(3, Vector::new(0.0, 1.0, 0.0)).is_err());
+        let b =
+            MirrorBox::new(Aabb::new(Vector::ZERO, Vector::ONE), Walls::ALL, [false; 3]).unwrap();
+        assert!(
+            b.clone()
+                .with_face_velocity(3, Vector::new(0.0, 1.0, 0.0))
+                .is_err()
+        );
         assert!(b.clone().with_face_velocity(6, Vector::ZERO).is_err());
         assert!(b.with_face_velocity(3, Vector::new(1.0, 0.0, 0.0)).is_ok());
     }

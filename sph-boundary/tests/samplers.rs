@@ -13,14 +13,43 @@ use sph_kernels::math::{Aabb, Real, Vector, consts::PI, vector};
 // ---------------------------------------------------------------------------------------------
 // Box container
 
+/// Leftover slab (in spacings) above which `box_container` adds a tangential line at its
+/// centre (documented on `box_container`).
+const EXTRA_LINE_THRESHOLD: Real = 0.05;
+
+/// The lines of axis `a` inside `inner` as documented on `box_container`: the fluid lattice
+/// `min + (i + 0.5) spacing` of the cells that fit, then the centre of the leftover slab next to
+/// `max` when it is wider than `EXTRA_LINE_THRESHOLD` spacings (or when the axis is thinner
+/// than a spacing and has no wall).
+fn interior_lines(inner: Aabb, spacing: Real, a: usize, walled: bool) -> Vec<Real> {
+    let (lo, hi) = (inner.min[a], inner.max[a]);
+    let cells = ((hi - lo) / spacing + ROUNDING).floor() as usize;
+    let mut lines: Vec<Real> = (0..cells)
+        .map(|i| lo + (i as Real + 0.5) * spacing)
+        .collect();
+    let slab = lo + cells as Real * spacing;
+    if hi - slab > EXTRA_LINE_THRESHOLD * spacing || (cells == 0 && !walled) {
+        lines.push(0.5 * (slab + hi));
+    }
+    lines
+}
+
 fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_multiple: bool) {
     let b = box_container(inner, spacing, layers, walls).expect("walls");
     assert!(b.is_consistent());
     let eps = tol(1.0e-6) * spacing;
-    // Count: lattice lines per axis, minus the fluid region.
-    let cells = |a: usize| ((inner.max[a] - inner.min[a]) / spacing + ROUNDING).floor() as usize;
-    let lines = |a: usize| cells(a) + layers * (walls.min[a] as usize + walls.max[a] as usize);
-    let expected = lines(0) * lines(1) * lines(2) - cells(0) * cells(1) * cells(2);
+    let interior: [Vec<Real>; 3] =
+        std::array::from_fn(|a| interior_lines(inner, spacing, a, walls.min[a] || walls.max[a]));
+    for (a, lines) in interior.iter().enumerate() {
+        let cells = ((inner.max[a] - inner.min[a]) / spacing + ROUNDING).floor() as usize;
+        if exact_multiple {
+            assert_eq!(lines.len(), cells, "no extra line on multiples");
+        }
+    }
+    // Count: lines per axis, minus the fluid region.
+    let n = |a: usize| interior[a].len();
+    let lines = |a: usize| n(a) + layers * (walls.min[a] as usize + walls.max[a] as usize);
+    let expected = lines(0) * lines(1) * lines(2) - n(0) * n(1) * n(2);
     assert_eq!(b.len(), expected);
     assert!(all_unit(&b.normal));
     for (p, n) in b.position.iter().zip(&b.normal) {
@@ -40,9 +69,8 @@ fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_mult
                 outside += 1;
             } else {
                 assert_eq!(n[a], 0.0);
-                // Tangential lattice continues the fluid lattice.
-                let i = (p[a] - inner.min[a]) / spacing - 0.5;
-                assert!((i - i.round()).abs() < tol(1.0e-6), "{p:?}");
+                // Tangential lines: the fluid lattice continued, or the leftover slab's line.
+                assert!(interior[a].iter().any(|&x| (x - p[a]).abs() < eps), "{p:?}");
             }
         }
         assert!(outside >= 1);
@@ -50,11 +78,13 @@ fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_mult
         let q = p.clamp(inner.min, inner.max);
         assert!(n.dot(q - *p) > 0.0);
     }
-    // Spacing: never closer than the spacing; on a full lattice exactly the spacing.
+    // Spacing: on multiples never closer than the spacing, and on a full lattice exactly the
+    // spacing; otherwise the leftover slab's line may come within half a spacing.
     let grid = PointGrid::new(&b.position, spacing);
     let nn = grid.nearest_neighbor_distances();
+    let closest = if exact_multiple { 1.0 } else { 0.5 };
     assert!(
-        b.len() == 1 || min(&nn) > spacing * (1.0 - tol(1.0e-6)),
+        b.len() == 1 || min(&nn) > closest * spacing * (1.0 - tol(1.0e-6)),
         "{}",
         min(&nn)
     );
@@ -65,9 +95,11 @@ fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_mult
         assert!(max(&nn) < spacing * (1.0 + tol(1.0e-6)), "{}", max(&nn));
     }
     // Coverage: every point of each face with a wall (and of the face's edges) lies within
-    // sqrt(3)/2 spacing of a particle when the sizes are multiples of the spacing; otherwise
-    // the last lattice line before a face without a wall may be 1.5 spacings from its edge.
-    let bound = if exact_multiple { 0.8661 } else { 2.2 } * spacing;
+    // sqrt(0.5^2 + 2 * 0.5^2) = 0.866 spacings of a particle when the sizes are multiples of the
+    // spacing (first layer half a spacing deep, half a spacing away along each tangential
+    // axis); otherwise within 0.55 spacings along each tangential axis, so within
+    // sqrt(0.5^2 + 2 * 0.55^2) = 0.925 spacings.
+    let bound = if exact_multiple { 0.8661 } else { 0.9247 } * spacing;
     let mut rng = Rng::new(7);
     for a in 0..3 {
         for (on, c) in [(walls.min[a], inner.min[a]), (walls.max[a], inner.max[a])] {
@@ -77,7 +109,12 @@ fn check_box(inner: Aabb, spacing: Real, layers: usize, walls: Walls, exact_mult
             for _ in 0..200 {
                 let mut q = Vector::ZERO;
                 for t in 0..3 {
-                    q[t] = rng.range(inner.min[t], inner.max[t]);
+                    // A quarter of the coordinates on the far edges, next to the leftover slabs.
+                    q[t] = if rng.unit() < 0.25 {
+                        inner.max[t]
+                    } else {
+                        rng.range(inner.min[t], inner.max[t])
+                    };
                 }
                 q[a] = c;
                 let d = grid.nearest(q, None);
@@ -122,6 +159,51 @@ fn open_top_and_periodic_walls_do_not_overhang() {
     let b = box_container(inner, s, 3, Walls::ALL.without_max(2)).unwrap();
     assert!(b.position.iter().all(|p| p.z < inner.max.z));
     check_box(inner, s, 3, Walls::ALL.without_max(2), true);
+}
+
+#[test]
+fn leftover_slab_gets_one_line_at_its_centre() {
+    let s = 0.1;
+    // x: 4 cells and a leftover of 0.6 spacings; y: 3 cells and 0.03 (below the threshold);
+    // z: 2 cells exactly.
+    let inner = Aabb::new(vector(0.0, 0.0, 0.0), vector(0.46, 0.303, 0.2));
+    for layers in 1..=3 {
+        check_box(inner, s, layers, Walls::ALL, false);
+        check_box(inner, s, layers, Walls::ALL.without_max(2), false);
+        check_box(inner, s, layers, Walls::ALL.without_max(0), false);
+    }
+    let b = box_container(inner, s, 2, Walls::ALL).unwrap();
+    let floor = |a: usize| {
+        let mut c: Vec<Real> = b
+            .position
+            .iter()
+            .filter(|p| (p.z + 0.05).abs() < tol(1e-9))
+            .map(|p| p[a])
+            .collect();
+        c.sort_by(Real::total_cmp);
+        c.dedup_by(|x, y| (*x - *y).abs() < tol(1e-9));
+        c
+    };
+    let expected_x = [-0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.43, 0.51, 0.61];
+    let expected_y = [-0.15, -0.05, 0.05, 0.15, 0.25, 0.353, 0.453];
+    for (got, want) in [(floor(0), &expected_x[..]), (floor(1), &expected_y[..])] {
+        assert_eq!(got.len(), want.len(), "{got:?}");
+        assert!(
+            got.iter().zip(want).all(|(g, w)| (g - w).abs() < tol(1e-9)),
+            "{got:?}"
+        );
+    }
+    // An open far face: the slab's line is 0.03 from the face, nothing beyond it.
+    let b = box_container(inner, s, 2, Walls::ALL.without_max(0)).unwrap();
+    let xs: Vec<Real> = b.position.iter().map(|p| p.x).collect();
+    assert!((max(&xs) - 0.43).abs() < tol(1e-9));
+    // A box thinner than a spacing on an axis without walls still has its floor.
+    let thin = Aabb::new(vector(0.0, 0.0, 0.0), vector(0.04, 0.3, 0.3));
+    let mut floor_only = Walls::NONE;
+    floor_only.min[2] = true;
+    let b = box_container(thin, s, 1, floor_only).unwrap();
+    assert_eq!(b.len(), 3);
+    assert!(b.position.iter().all(|p| (p.x - 0.02).abs() < tol(1e-9)));
 }
 
 proptest! {
@@ -199,6 +281,38 @@ fn plane_patch_lattice_behind_the_surface() {
         let q = patch.center + u * rng.range(-0.5, 0.5) + v * rng.range(-0.3, 0.3);
         assert!(first_grid.nearest(q, None) <= 0.8661 * s);
     }
+}
+
+#[test]
+fn plane_patch_side_not_a_multiple_tiles_its_rectangle() {
+    // 1.61 m at 0.025: 65 lines at 1.61 / 65 (the old rounding gave 64 lines at 0.025, falling
+    // short of each edge by a fifth of a spacing); 0.33 m at 0.05: 7 lines at 0.33 / 7 (the old
+    // rounding gave 7 at 0.05, overhanging each edge by a fifth of a spacing); 0.02 m: one line in the middle.
+    let s = 0.025;
+    let patch = PlanePatch {
+        center: vector(0.5, 0.5, 0.0),
+        normal: vector(0.0, 0.0, 1.0),
+        u_axis: vector(1.0, 0.0, 0.0),
+        size: [1.61, 0.02],
+    };
+    let b = plane_patch(&patch, s, 2).unwrap();
+    assert_eq!(b.len(), 2 * 65);
+    let xs: Vec<Real> = b.position.iter().map(|p| p.x).collect();
+    let step = 1.61 / 65.0;
+    assert!((min(&xs) - (0.5 - 0.805 + 0.5 * step)).abs() < tol(1e-9));
+    assert!((max(&xs) - (0.5 + 0.805 - 0.5 * step)).abs() < tol(1e-9));
+    assert!(b.position.iter().all(|p| (p.y - 0.5).abs() < tol(1e-12)));
+    let patch = PlanePatch {
+        size: [0.33, 0.6],
+        ..patch
+    };
+    let b = plane_patch(&patch, 0.05, 1).unwrap();
+    assert_eq!(b.len(), 7 * 12);
+    let xs: Vec<Real> = b.position.iter().map(|p| p.x).collect();
+    assert!((max(&xs) - (0.5 + 0.165 - 0.5 * 0.33 / 7.0)).abs() < tol(1e-9));
+    // The side that is a multiple keeps the spacing exactly.
+    let ys: Vec<Real> = b.position.iter().map(|p| p.y).collect();
+    assert!((max(&ys) - (0.5 + 0.3 - 0.025)).abs() < tol(1e-12));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -109,7 +109,14 @@ fn fluid_block_overlapping_a_wall() {
     let (err, file) = run_edited("overlapping_wall", |s| {
         s["fluids"][0]["shape"]["max"] = serde_json::json!([0.2, 0.3, 0.14]);
     });
-    assert_mentions(&err, &[&file, "fluids[0].shape", "overlaps a boundary"]);
+    assert_mentions(
+        &err,
+        &[
+            &file,
+            "fluids[0].shape",
+            "overlaps the walls of boundaries[0]",
+        ],
+    );
 }
 
 #[test]
@@ -128,13 +135,22 @@ fn non_positive_artificial_viscosity() {
 }
 
 #[test]
-fn unknown_boundary_pressure_model() {
-    let (err, file) = run_edited("boundary_pressure", |s| {
-        s["boundary_pressure"] = serde_json::json!("reflected");
+fn moving_faces_slide_in_their_own_plane() {
+    let (err, file) = run_edited("moving_face_normal", |s| {
+        s["boundaries"][0]["moving"] =
+            serde_json::json!([{ "face": "y_max", "velocity": [0.1, 0.2, 0.0] }]);
     });
     assert_mentions(
         &err,
-        &[&file, "boundary_pressure", "unknown variant `reflected`"],
+        &[&file, "boundaries[0].moving[0].velocity", "own plane"],
+    );
+    let (err, file) = run_edited("moving_face_name", |s| {
+        s["boundaries"][0]["moving"] =
+            serde_json::json!([{ "face": "top", "velocity": [0.1, 0.0, 0.0] }]);
+    });
+    assert_mentions(
+        &err,
+        &[&file, "boundaries[0].moving[0].face", "unknown face `top`"],
     );
 }
 

@@ -405,10 +405,16 @@ fn bench_json_reports_timings() {
         "ms_per_step_median",
         "particle_steps_per_second",
         "mean_pressure_iterations",
-        "mean_divergence_iterations",
     ] {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {v}");
     }
+    // The divergence solve stops before iterating when the rate is within tolerance.
+    assert!(
+        v["mean_divergence_iterations"]
+            .as_f64()
+            .is_some_and(|x| x >= 0.0),
+        "{v}"
+    );
     let stages = v["stages"].as_array().unwrap();
     assert!(stages.iter().any(|s| s["name"] == "pressure"), "{v}");
     assert!(v["peak_memory_mib"].is_null() || v["peak_memory_mib"].as_f64().unwrap() > 0.0);

@@ -15,9 +15,12 @@ const GRADIENT_EPSILON: Real = 1.0e-9;
 /// `x` is always the separation `x_i - x_j`; [`Kernel::gradient`] is the gradient of `W(x_i -
 /// x_j)` with respect to `x_i`.
 pub trait Kernel: Copy + Send + Sync + std::fmt::Debug + 'static {
-    /// Smallest ratio `support radius / particle spacing` at which the Shepard sum
-    /// `sum_j V_j W_ij` of an interior particle of a cubic lattice stays within 1% of one.
-    /// Scenes must not use the kernel with a smaller support (`sph-sim` rejects them).
+    /// Smallest ratio `support radius / particle spacing` the project accepts for the kernel
+    /// (`sph-sim` rejects smaller ones). Particle masses are calibrated so that the starting
+    /// lattice has exactly the rest density, so what limits the support is how much the
+    /// kernel's density sum depends on the particle arrangement (simple cubic, body-centred and
+    /// face-centred lattices at the same number density), and, for a fluid under load, whether
+    /// the lattice is stable (see the implementations).
     const MIN_SUPPORT_RATIO: Real;
 
     /// Support radius `h`: the kernel and its gradient are zero for `r >= h`.
@@ -85,7 +88,10 @@ impl CubicSpline {
 }
 
 impl Kernel for CubicSpline {
-    /// `h = 2 dx` (the customary `h = 4r`): Shepard sum within 0.01%.
+    /// `h = 2 dx` (the customary `h = 4r`): the density sums of cubic, body-centred and
+    /// face-centred lattices agree within 0.25%. Under compression the simple cubic lattice is
+    /// linearly unstable with this kernel at every support (ARCHITECTURE.md has the analysis),
+    /// so a fluid at rest under load rearranges; [`WendlandC2`] does not.
     const MIN_SUPPORT_RATIO: Real = 2.0;
 
     #[inline(always)]
@@ -121,8 +127,11 @@ impl Kernel for CubicSpline {
     }
 }
 
-/// Wendland's C2 kernel in 3D, `W = 21/(2 pi h^3) (1 - q)^4 (1 + 4q)`, customary for viscous
-/// flows because it does not suffer from the pairing instability.
+/// Wendland's C2 kernel in 3D, `W = 21/(2 pi h^3) (1 - q)^4 (1 + 4q)` (Wendland 1995; Dehnen &
+/// Aly 2012 for its use in SPH), the default kernel: its Fourier transform is positive, and a
+/// simple cubic lattice of particles under uniform compression is linearly stable with it for
+/// supports between 1.92 and 2.12 spacings (with the cubic spline it is unstable at every
+/// support), so a fluid at rest under its own weight stays on its lattice.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WendlandC2 {
     h: Real,
@@ -144,9 +153,11 @@ impl WendlandC2 {
 }
 
 impl Kernel for WendlandC2 {
-    /// At `h = 2 dx` the Shepard sum is 1.034 (3.4% high); it drops below 1% from `h = 2.6 dx`
-    /// (1.0095), so Wendland C2 needs a wider support than the cubic spline.
-    const MIN_SUPPORT_RATIO: Real = 2.6;
+    /// `h = 2 dx`, inside the support window in which the compressed simple cubic lattice is
+    /// stable (1.92 to 2.12 spacings); the density sums of cubic, body-centred and face-centred
+    /// lattices agree within 0.6% there. (The lattice sum itself is 1.034, which the mass
+    /// calibration of the particles absorbs.)
+    const MIN_SUPPORT_RATIO: Real = 2.0;
 
     #[inline(always)]
     fn support_radius(&self) -> Real {
@@ -181,10 +192,10 @@ impl Kernel for WendlandC2 {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum KernelChoice {
-    /// [`CubicSpline`].
-    #[default]
+    /// [`CubicSpline`] (MODEL.md section 2).
     CubicSpline,
-    /// [`WendlandC2`].
+    /// [`WendlandC2`], the default.
+    #[default]
     WendlandC2,
 }
 

@@ -22,20 +22,33 @@ use crate::math::{Real, Vector};
 pub struct LatticeSums {
     /// Particle spacing the sums were taken at.
     pub spacing: Real,
-    /// `sum_j V_j W_ij` over the lattice, the particle itself included: the density of the
-    /// lattice in units of the rest density.
+    /// `sum_j spacing^3 W_ij` over the lattice, the particle itself included: the density of
+    /// the lattice at one particle of mass `rho0 spacing^3` per cell, in units of the rest
+    /// density. Simulations divide their masses by it, so that the lattice starts exactly at
+    /// rest density; the other sums here use those calibrated volumes `V = spacing^3 / shepard`.
     pub shepard: Real,
-    /// `C = 3 / sum_j V_j (-x_ij . grad W_ij) |x_ij|^2 / (|x_ij|^2 + eta^2)`: the factor that
+    /// `C = 3 / sum_j V (-x_ij . grad W_ij) |x_ij|^2 / (|x_ij|^2 + eta^2)`: the factor that
     /// makes the Morris operator exact for quadratic fields on the lattice (`lap (x^2/2 +
     /// y^2/2 + z^2/2) = 3`). By the cubic symmetry of the lattice the second moment is
     /// isotropic, so one scalar corrects every quadratic field.
     pub laplacian_normalization: Real,
+    /// `M = sum_j V (-x_ij . grad W_ij) / 3`: on the lattice, the SPH gradient
+    /// `sum_j V_j (f_j - f_i) grad W_ij` of a linear field is `M` times the exact gradient (and so
+    /// is the symmetric pressure force of a linear pressure field). A pressure solver that
+    /// balances a force with this operator finds `1 / M` of the physical pressure.
+    pub gradient_normalization: Real,
     /// `sum_j K_j` of the normalised operator (1/m^2): its diagonal.
     pub laplacian_diagonal: Real,
     /// Largest eigenvalue of the normalised operator on the lattice (1/m^2): the maximum over
     /// wave vectors `q` of `sum_j K_j (1 - cos(q . x_j))`. Explicit (forward Euler) viscosity
     /// with kinematic viscosity `nu` is stable for `dt <= 2 / (nu laplacian_eigenvalue)`.
     pub laplacian_eigenvalue: Real,
+    /// Largest eigenvalue of the SPH pressure operator scaled by its diagonal (`D^-1 A` of the
+    /// DFSPH pressure solve, diagonal `|sum_j grad W_ij|^2 + sum_j |grad W_ij|^2`): the maximum
+    /// over wave vectors `q` of `|sum_j sin(q . x_j) grad W(x_j)|^2 / sum_j |grad W(x_j)|^2`.
+    /// A Jacobi iteration with relaxation `omega` converges on the lattice for
+    /// `omega < 2 / pressure_eigenvalue`.
+    pub pressure_eigenvalue: Real,
 }
 
 impl LatticeSums {
@@ -44,13 +57,16 @@ impl LatticeSums {
     pub fn new<K: Kernel>(kernel: &K, spacing: Real, eta_factor: Real) -> Self {
         let h = kernel.support_radius();
         let reach = (h / spacing).ceil() as i32;
-        let volume = spacing * spacing * spacing;
+        let shepard = Self::shepard_sum(kernel, Vector::splat(spacing));
+        // Particle volumes as the simulation calibrates them: the lattice at the rest density.
+        let volume = spacing * spacing * spacing / shepard;
         let smoothing = 0.5 * h;
         let eta2 = eta_factor * smoothing * smoothing;
-        let mut shepard = volume * kernel.self_value();
         let mut second_moment = 0.0;
-        // Offsets and raw coefficients of the neighbours.
+        let mut first_moment = 0.0;
+        // Offsets and raw coefficients of the neighbours, and the kernel gradients.
         let mut neighbours: Vec<(Vector, Real)> = Vec::new();
+        let mut gradients: Vec<(Vector, Vector)> = Vec::new();
         for i in -reach..=reach {
             for j in -reach..=reach {
                 for k in -reach..=reach {
@@ -62,11 +78,12 @@ impl LatticeSums {
                     if r2 >= h * h {
                         continue;
                     }
-                    let (w, g) = kernel.value_and_gradient(x);
-                    shepard += volume * w;
+                    let g = kernel.gradient(x);
                     let xg = -x.dot(g);
+                    first_moment += volume * xg;
                     second_moment += volume * xg * r2 / (r2 + eta2);
                     neighbours.push((x, 2.0 * volume * xg / (r2 + eta2)));
+                    gradients.push((x, g));
                 }
             }
         }
@@ -81,6 +98,8 @@ impl LatticeSums {
         // midpoints of the edges finds it for the smooth symbols of SPH kernels.
         const STEPS: usize = 16;
         let mut eigenvalue: Real = 0.0;
+        let mut pressure: Real = 0.0;
+        let diagonal_pressure: Real = gradients.iter().map(|(_, g)| g.length_squared()).sum();
         for a in 0..=STEPS {
             for b in 0..=a {
                 for c in 0..=b {
@@ -91,6 +110,13 @@ impl LatticeSums {
                         .map(|&(x, k)| k * (1.0 - q.dot(x).cos()))
                         .sum();
                     eigenvalue = eigenvalue.max(lambda * normalization);
+                    let push: Vector = gradients
+                        .iter()
+                        .map(|&(x, g)| q.dot(x).sin() * g)
+                        .fold(Vector::ZERO, |a, b| a + b);
+                    if diagonal_pressure > 0.0 {
+                        pressure = pressure.max(push.length_squared() / diagonal_pressure);
+                    }
                 }
             }
         }
@@ -98,9 +124,45 @@ impl LatticeSums {
             spacing,
             shepard,
             laplacian_normalization: normalization,
+            gradient_normalization: first_moment / 3.0,
             laplacian_diagonal: diagonal,
             laplacian_eigenvalue: eigenvalue,
+            pressure_eigenvalue: pressure,
         }
+    }
+
+    /// `sum_j V W_ij` over a rectangular lattice of spacings `spacing` (one per axis), the
+    /// particle itself included: the density of that lattice in units of the rest density.
+    pub fn shepard_sum<K: Kernel>(kernel: &K, spacing: Vector) -> Real {
+        Self::shepard_sum_with_basis(kernel, spacing, &[Vector::ZERO])
+    }
+
+    /// `sum_j V W_ij` over a lattice of cells `spacing` with `basis` particles per cell (at
+    /// fractions of the cell), for a particle at the first basis point; `V` is the cell volume
+    /// over the number of basis points.
+    pub fn shepard_sum_with_basis<K: Kernel>(
+        kernel: &K,
+        spacing: Vector,
+        basis: &[Vector],
+    ) -> Real {
+        let h = kernel.support_radius();
+        let volume = spacing.x * spacing.y * spacing.z / basis.len() as Real;
+        let reach = |s: Real| (h / s).ceil() as i32 + 1;
+        let (rx, ry, rz) = (reach(spacing.x), reach(spacing.y), reach(spacing.z));
+        let origin = basis.first().copied().unwrap_or(Vector::ZERO);
+        let mut sum = 0.0;
+        for i in -rx..=rx {
+            for j in -ry..=ry {
+                for k in -rz..=rz {
+                    for b in basis {
+                        let x =
+                            (Vector::new(i as Real, j as Real, k as Real) + *b - origin) * spacing;
+                        sum += kernel.value(x.length());
+                    }
+                }
+            }
+        }
+        volume * sum
     }
 
     /// `laplacian_eigenvalue / laplacian_diagonal`: how much the largest eigenvalue of the
@@ -125,9 +187,10 @@ mod tests {
     fn cubic_spline_at_the_default_support() {
         let s = LatticeSums::new(&CubicSpline::new(2.0), 1.0, 0.01);
         assert!((s.shepard - 0.999_972_466).abs() < 1e-8, "{}", s.shepard);
-        // Without normalisation the Morris operator is 1.27% strong here.
+        // Without normalisation the Morris operator is 1.27% strong here (lattice sum of the
+        // second moment 3.038237 against 3, with the calibrated volumes 1 / 0.999972).
         assert!(
-            (1.0 / s.laplacian_normalization - 3.038_237 / 3.0).abs() < 1e-6,
+            (1.0 / s.laplacian_normalization - 3.038_237 / 3.0 / s.shepard).abs() < 1e-6,
             "{}",
             s.laplacian_normalization
         );
@@ -136,6 +199,13 @@ mod tests {
         // 2 / lambda_max in units of spacing^2 / nu.
         let dt = 2.0 / s.laplacian_eigenvalue;
         assert!((dt - 0.3340 * 1.0127).abs() < 2e-3, "{dt}");
+        // The eigenvalue of the DFSPH pressure operator on a periodic 12^3 lattice, computed
+        // from its assembled matrix: 2.814.
+        assert!(
+            (s.pressure_eigenvalue - 2.814).abs() < 2e-3,
+            "{}",
+            s.pressure_eigenvalue
+        );
     }
 
     #[test]
@@ -145,7 +215,10 @@ mod tests {
         assert!((a.shepard - b.shepard).abs() < 1e-12);
         assert!((a.laplacian_normalization - b.laplacian_normalization).abs() < 1e-12);
         // The eigenvalue scales like 1 / spacing^2.
-        assert!((a.laplacian_eigenvalue * 1e4 - b.laplacian_eigenvalue).abs() < 1e-9 * b.laplacian_eigenvalue);
+        assert!(
+            (a.laplacian_eigenvalue * 1e4 - b.laplacian_eigenvalue).abs()
+                < 1e-9 * b.laplacian_eigenvalue
+        );
         let w = LatticeSums::new(&WendlandC2::new(2.6), 1.0, 0.01);
         assert!((w.shepard - 1.0095).abs() < 1e-3, "{}", w.shepard);
     }

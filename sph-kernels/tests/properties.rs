@@ -131,42 +131,45 @@ fn lattice_sum(k: &dyn DynKernel, spacing: Real, offset: Vector) -> Real {
 }
 
 #[test]
-fn partition_of_unity_on_lattice() {
-    // At h = 4r (spacing 2r) for every kernel whose support allows it, else at the kernel's own
-    // minimum support ratio.
-    let r = 0.0125;
-    let dx = 2.0 * r;
-    for choice in KernelChoice::ALL {
-        let h = dx * choice.min_support_ratio().max(2.0);
-        choice.visit(
-            h,
-            Boxed(&|k: &dyn DynKernel| {
-                let s = lattice_sum(k, dx, Vector::ZERO);
-                assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s}", k.name());
-            }),
-        );
-    }
-    // The cubic spline meets it at the customary h = 4r itself.
-    assert_eq!(sph_kernels::CubicSpline::MIN_SUPPORT_RATIO, 2.0);
-}
-
-#[test]
-fn min_support_ratio_is_the_threshold() {
-    // Just below the declared ratio the 1% bound fails on the lattice (or the ratio is the
-    // customary 2 already): the constant is the real threshold, not an arbitrary margin.
+fn packings_agree_at_the_minimum_support() {
+    // The criterion of `Kernel::MIN_SUPPORT_RATIO`: at one particle per spacing^3, the density
+    // sums of the simple cubic, body-centred and face-centred lattices agree within 1%.
+    use sph_kernels::LatticeSums;
     let dx: Real = 1.0;
     for choice in KernelChoice::ALL {
-        let ratio = choice.min_support_ratio();
-        if ratio <= 2.0 {
-            continue;
+        let h = dx * choice.min_support_ratio();
+        let sums = choice.visit(h, Packings { dx });
+        let (lo, hi) = sums
+            .iter()
+            .fold((Real::MAX, Real::MIN), |(a, b), &s| (a.min(s), b.max(s)));
+        assert!((hi - lo) / lo <= 0.01, "{}: {sums:?}", choice.name());
+    }
+    struct Packings {
+        dx: Real,
+    }
+    impl sph_kernels::KernelVisitor for Packings {
+        type Output = [Real; 3];
+        fn visit<K: Kernel>(self, kernel: K) -> [Real; 3] {
+            let cell = |n: Real| Vector::splat(self.dx * n.cbrt());
+            [
+                LatticeSums::shepard_sum_with_basis(&kernel, cell(1.0), &[Vector::ZERO]),
+                LatticeSums::shepard_sum_with_basis(
+                    &kernel,
+                    cell(2.0),
+                    &[Vector::ZERO, Vector::splat(0.5)],
+                ),
+                LatticeSums::shepard_sum_with_basis(
+                    &kernel,
+                    cell(4.0),
+                    &[
+                        Vector::ZERO,
+                        vector(0.5, 0.5, 0.0),
+                        vector(0.5, 0.0, 0.5),
+                        vector(0.0, 0.5, 0.5),
+                    ],
+                ),
+            ]
         }
-        choice.visit(
-            (ratio - 0.1) * dx,
-            Boxed(&|k: &dyn DynKernel| {
-                let s = lattice_sum(k, dx, Vector::ZERO);
-                assert!((s - 1.0).abs() > 0.01, "{}: sum V W = {s}", k.name());
-            }),
-        );
     }
 }
 
@@ -229,17 +232,15 @@ proptest! {
     }
 
     #[test]
-    fn partition_of_unity_any_lattice_offset(ox in 0.0..1.0f64, oy in 0.0..1.0f64, oz in 0.0..1.0f64) {
-        // The Shepard sum of an interior point stays near one wherever it sits in the cell.
+    fn lattice_sum_of_the_cubic_spline_at_any_offset(ox in 0.0..1.0f64, oy in 0.0..1.0f64, oz in 0.0..1.0f64) {
+        // The Shepard sum of the cubic spline at h = 2 dx stays within 1% of one wherever the
+        // point sits in the cell (its lattice quadrature is that good).
         let r: Real = 0.0125;
         let dx = 2.0 * r;
         let off = vector(ox as Real, oy as Real, oz as Real) * dx;
-        for choice in KernelChoice::ALL {
-            let h = dx * choice.min_support_ratio().max(2.0);
-            choice.visit(h, Boxed(&|k: &dyn DynKernel| {
-                let s = lattice_sum(k, dx, off);
-                assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s} at offset {off}", k.name());
-            }));
-        }
+        KernelChoice::CubicSpline.visit(2.0 * dx, Boxed(&|k: &dyn DynKernel| {
+            let s = lattice_sum(k, dx, off);
+            assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s} at offset {off}", k.name());
+        }));
     }
 }

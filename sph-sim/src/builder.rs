@@ -45,7 +45,7 @@ impl SceneBuilder {
                 name: name.into(),
                 description: String::new(),
                 particle_radius: 0.0125,
-                kernel: KernelChoice::CubicSpline,
+                kernel: KernelChoice::WendlandC2,
                 support_ratio: 2.0,
                 gravity: [0.0, -9.81, 0.0],
                 gravity_ramp: 0.0,
@@ -115,6 +115,7 @@ impl SceneBuilder {
             material: material.into(),
             shape: FluidShape::Box { min, max },
             velocity: [0.0; 3],
+            packing: Default::default(),
         });
         self
     }

@@ -178,6 +178,21 @@ pub struct FluidBlock {
     /// Initial velocity (m/s).
     #[serde(default)]
     pub velocity: Vec3,
+    /// How the particles are arranged at the start.
+    #[serde(default)]
+    pub packing: Packing,
+}
+
+/// The arrangement of a fluid block's particles at the start, at one particle per `(2r)^3`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Packing {
+    /// Simple cubic lattice of spacing `2r`: layers parallel to the faces, as the channel
+    /// validations need.
+    #[default]
+    Cubic,
+    /// Face-centred cubic (hexagonal close) packing.
+    Hexagonal,
 }
 
 /// Faces of a box, by name: `x_min`, `x_max`, `y_min`, `y_max`, `z_min`, `z_max`.
@@ -307,9 +322,13 @@ pub enum PressureConfig {
         #[serde(default = "default_true")]
         warm_start: bool,
         /// Relaxation factor of the projected Jacobi iterations, in (0, 1] (see
-        /// `sph_solvers::DfsphParams::relaxation`).
-        #[serde(default = "default_relaxation")]
-        relaxation: Real,
+        /// `sph_solvers::DfsphParams::relaxation`). Unset, it follows from the kernel and the
+        /// support: `1.4 / lambda_max`, with `lambda_max` the largest eigenvalue of the
+        /// diagonally scaled pressure operator on the particle lattice (0.50 for the cubic
+        /// spline at `h = 2 dx`, 0.29 at `h = 2.6 dx`), so that the iteration converges with a
+        /// margin for disordered particles.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        relaxation: Option<Real>,
     },
     /// WCSPH with the Tait equation, clamped at zero.
     Wcsph {
@@ -322,7 +341,7 @@ pub enum PressureConfig {
 }
 
 fn default_density_tolerance() -> Real {
-    0.0005
+    0.0001
 }
 fn default_divergence_tolerance() -> Real {
     0.001
@@ -338,9 +357,6 @@ fn default_max_iterations() -> usize {
 }
 fn default_true() -> bool {
     true
-}
-fn default_relaxation() -> Real {
-    0.5
 }
 fn default_exponent() -> Real {
     7.0
@@ -364,7 +380,7 @@ impl PressureConfig {
             max_divergence_iterations: default_max_iterations(),
             divergence_solve: true,
             warm_start: true,
-            relaxation: default_relaxation(),
+            relaxation: None,
         }
     }
 

@@ -1,7 +1,9 @@
 //! From a [`Scene`] to particles and solvers: validation with precise error locations, fluid
 //! and boundary sampling, solver construction.
 
-use sph_boundary::{BoundaryParticles, Cylinder, MirrorBox, MirrorWalls, PlanePatch, TriangleMesh, Walls};
+use sph_boundary::{
+    BoundaryParticles, Cylinder, MirrorBox, MirrorWalls, PlanePatch, TriangleMesh, Walls,
+};
 use sph_kernels::math::{Aabb, Real, Vector};
 use sph_kernels::{Kernel, KernelVisitor};
 use sph_neighbors::{NeighborLists, Periodicity};
@@ -11,8 +13,8 @@ use sph_solvers::{
 };
 
 use crate::scene::{
-    Boundary, FACE_NAMES, FluidShape, PressureConfig, Scene, TimeStepConfig, Vec3, ViscosityMean,
-    WallCondition,
+    Boundary, FACE_NAMES, FluidShape, Packing, PressureConfig, Scene, TimeStepConfig, Vec3,
+    ViscosityMean, WallCondition,
 };
 use crate::{SceneError, SimError};
 
@@ -283,7 +285,9 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
             relaxation,
             ..
         } => {
-            if !(*relaxation > 0.0 && *relaxation <= 1.0) {
+            if let Some(relaxation) = relaxation
+                && !(*relaxation > 0.0 && *relaxation <= 1.0)
+            {
                 return Err(c.err(
                     "pressure.relaxation",
                     format!("must lie in (0, 1], got {relaxation}"),
@@ -350,9 +354,14 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
 /// A box is filled exactly: each edge of length `L` gets `n = round(L / dx)` lattice lines at
 /// spacing `L / n`, starting half a spacing inside the faces, so a block that fills a container
 /// of any size leaves no gap at its walls (the spacing differs from `dx` by at most `dx / 2n`,
-/// under 3% from 17 lines on). An edge shorter than half a spacing gets no line. A ball takes the points of the cubic lattice of
+/// under 3% from 17 lines on). An edge shorter than one spacing gets no line, and the block is
+/// empty. (With face-centred packing, the same holds for cells of edge `4^(1/3) dx`.) A ball takes the points of the cubic lattice of
 /// spacing `dx` aligned with its bounding box that lie inside it.
-fn sample_fluid(shape: &FluidShape, dx: Real) -> (Vec<Vector>, Real) {
+fn sample_fluid(
+    shape: &FluidShape,
+    packing: Packing,
+    dx: Real,
+) -> (Vec<Vector>, Vector, &'static [Vector]) {
     let (min, max) = match shape {
         FluidShape::Box { min, max } => (v(*min), v(*max)),
         FluidShape::Sphere { center, radius } => (
@@ -360,42 +369,94 @@ fn sample_fluid(shape: &FluidShape, dx: Real) -> (Vec<Vector>, Real) {
             v(*center) + Vector::splat(*radius),
         ),
     };
+    let basis: &'static [Vector] = match packing {
+        Packing::Cubic => &CUBIC,
+        Packing::Hexagonal => &FACE_CENTRED,
+    };
+    // Cell edge at one particle per dx^3.
+    let edge = dx * (basis.len() as Real).cbrt();
     let size = max - min;
     let spacing = match shape {
         FluidShape::Box { .. } => {
-            // An edge with no line leaves the block empty (reported by the caller).
-            let lines = |len: Real| (len / dx).round().max(0.5);
+            // An edge shorter than a cell leaves the block empty (reported by the caller).
+            let cells = |len: Real| {
+                if len < edge * (1.0 - 1e-9) {
+                    0.5
+                } else {
+                    (len / edge).round()
+                }
+            };
             Vector::new(
-                size.x / lines(size.x),
-                size.y / lines(size.y),
-                size.z / lines(size.z),
+                size.x / cells(size.x),
+                size.y / cells(size.y),
+                size.z / cells(size.z),
             )
         }
-        FluidShape::Sphere { .. } => Vector::splat(dx),
+        FluidShape::Sphere { .. } => Vector::splat(edge),
     };
-    // A tiny relative slack so that an edge of exactly k spacings yields k particles.
+    // A tiny relative slack so that an edge of exactly k cells yields k of them.
     let count = |len: Real, s: Real| ((len / s) * (1.0 + 1e-9)).floor().max(0.0) as usize;
     let (nx, ny, nz) = (
         count(size.x, spacing.x),
         count(size.y, spacing.y),
         count(size.z, spacing.z),
     );
-    let mut out = Vec::with_capacity(nx * ny * nz);
+    let mut out = Vec::with_capacity(nx * ny * nz * basis.len());
     for i in 0..nx {
         for j in 0..ny {
             for k in 0..nz {
-                let p = min + (Vector::new(i as Real, j as Real, k as Real) + 0.5) * spacing;
-                let inside = match shape {
-                    FluidShape::Box { .. } => true,
-                    FluidShape::Sphere { center, radius } => (p - v(*center)).length() <= *radius,
-                };
-                if inside {
-                    out.push(p);
+                for b in basis {
+                    let p = min + (Vector::new(i as Real, j as Real, k as Real) + *b) * spacing;
+                    let inside = match shape {
+                        FluidShape::Box { .. } => true,
+                        FluidShape::Sphere { center, radius } => {
+                            (p - v(*center)).length() <= *radius
+                        }
+                    };
+                    if inside {
+                        out.push(p);
+                    }
                 }
             }
         }
     }
-    (out, spacing.x * spacing.y * spacing.z)
+    (out, spacing, basis)
+}
+
+/// The simple cubic lattice: one particle per cell, at its centre.
+const CUBIC: [Vector; 1] = [Vector::splat(0.5)];
+
+/// The face-centred cubic lattice: four particles per cell, a quarter cell inside the faces.
+const FACE_CENTRED: [Vector; 4] = [
+    Vector::new(0.25, 0.25, 0.25),
+    Vector::new(0.75, 0.75, 0.25),
+    Vector::new(0.75, 0.25, 0.75),
+    Vector::new(0.25, 0.75, 0.75),
+];
+
+/// The lattice sums of the scene's kernel at spacing `dx` (see `sph_kernels::LatticeSums`).
+struct Sums {
+    dx: Real,
+}
+
+impl KernelVisitor for Sums {
+    type Output = sph_kernels::LatticeSums;
+    fn visit<K: Kernel>(self, kernel: K) -> sph_kernels::LatticeSums {
+        sph_kernels::LatticeSums::new(&kernel, self.dx, 0.01)
+    }
+}
+
+/// The Shepard sum of the scene's kernel on a lattice of cells with a basis.
+struct Shepard {
+    spacing: Vector,
+    basis: &'static [Vector],
+}
+
+impl KernelVisitor for Shepard {
+    type Output = Real;
+    fn visit<K: Kernel>(self, kernel: K) -> Real {
+        sph_kernels::LatticeSums::shepard_sum_with_basis(&kernel, self.spacing, self.basis)
+    }
 }
 
 /// The walls of a container, with open faces and periodic axes left out.
@@ -637,7 +698,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             .position(|m| m.name == block.material)
             .expect("validated");
         let material = &scene.materials[material_index];
-        let (points, cell) = sample_fluid(&block.shape, dx);
+        let (points, spacing, basis) = sample_fluid(&block.shape, block.packing, dx);
         if points.is_empty() {
             return Err(c
                 .err(
@@ -667,7 +728,13 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         }
         let velocity = v(block.velocity);
         v0_max = v0_max.max(velocity.length());
-        let mass = material.density * cell;
+        // Masses such that the block's own lattice has exactly the rest density: a lattice
+        // summed with the kernel is not exactly `1 / cell` (0.99997 for the cubic spline at
+        // `h = 2 dx`, 0.997 at 2.6 dx, 1.0095 for Wendland C2 at 2.6 dx), and a fluid that
+        // starts compressed or expanded springs or sags at the first step.
+        let shepard = scene.kernel.visit(h, Shepard { spacing, basis });
+        let mass =
+            material.density * spacing.x * spacing.y * spacing.z / basis.len() as Real / shepard;
         for p in points {
             let id = fluid.len();
             if id >= u32::MAX as usize {
@@ -710,7 +777,9 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         let inner = container.inner();
         let near = inner.expanded(h);
         let outside = |p: Vector| {
-            (0..3).any(|a| !periodicity.is_axis_periodic(a) && (p[a] < inner.min[a] || p[a] > inner.max[a]))
+            (0..3).any(|a| {
+                !periodicity.is_axis_periodic(a) && (p[a] < inner.min[a] || p[a] > inner.max[a])
+            })
         };
         let beyond_wall = |p: Vector| {
             (0..3).any(|a| {
@@ -755,6 +824,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         .unwrap_or_else(|| 10.0 * (2.0 * g * extent).sqrt().max(v0_max).max(h / 1.0));
 
     // Solvers.
+    let sums = scene.kernel.visit(h, Sums { dx });
     let pressure: Box<dyn PressureSolver> = match scene.pressure {
         PressureConfig::Dfsph {
             density_tolerance,
@@ -768,6 +838,8 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             relaxation,
         } => Box::new(
             Dfsph::new(DfsphParams {
+                relaxation: relaxation.unwrap_or(1.4 / sums.pressure_eigenvalue),
+                pressure_scale: sums.gradient_normalization,
                 density_tolerance,
                 divergence_tolerance,
                 min_density_iterations,
@@ -776,7 +848,6 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 max_divergence_iterations,
                 divergence_solve,
                 warm_start,
-                relaxation,
                 ..DfsphParams::default()
             })
             .map_err(|e| c.err("pressure", e.to_string()))?,
@@ -788,6 +859,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             Wcsph::new(WcsphParams {
                 speed_of_sound,
                 exponent,
+                gradient_normalization: sums.gradient_normalization,
                 ..WcsphParams::default()
             })
             .map_err(|e| c.err("pressure", e.to_string()))?,
@@ -860,7 +932,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
 fn block_of(scene: &Scene, dx: Real, id: usize) -> usize {
     let mut start = 0;
     for (i, b) in scene.fluids.iter().enumerate() {
-        start += sample_fluid(&b.shape, dx).0.len();
+        start += sample_fluid(&b.shape, b.packing, dx).0.len();
         if id < start {
             return i;
         }

@@ -319,7 +319,7 @@ fn artificial_viscosity_from_the_scene_dissipates() {
                 ..Material::water()
             })
             .fluid_box("water", [0.0, 0.0, 0.0], [0.2, 0.4, 0.2])
-            .container([0.0, 0.0, 0.0], [0.6, 0.5, 0.2], 2)
+            .container([0.0, 0.0, 0.0], [0.6, 0.5, 0.2])
             .end_time(0.2)
             .build()
             .expect("valid scene");

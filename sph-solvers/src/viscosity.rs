@@ -143,7 +143,11 @@ impl ExplicitViscosity {
 
     /// The operator normalised for `kernel` on a lattice of spacing `spacing`, with the
     /// lattice's eigenvalue ratio for the time-step bound.
-    pub fn for_kernel<K: sph_kernels::Kernel>(wall: WallFriction, kernel: &K, spacing: Real) -> Self {
+    pub fn for_kernel<K: sph_kernels::Kernel>(
+        wall: WallFriction,
+        kernel: &K,
+        spacing: Real,
+    ) -> Self {
         let mut s = Self::new(wall);
         let sums = sph_kernels::LatticeSums::new(kernel, spacing, s.eta_factor);
         s.normalization = sums.laplacian_normalization;
@@ -204,17 +208,17 @@ impl ViscositySolver for ExplicitViscosity {
                     let mut diagonal = 0.0;
                     ctx.for_fluid(i, |j, _, g| {
                         let xij = per.separation(xi, x[j]);
-                        let kij = mean.of(nui, nu[j]) * (2.0 * m[j] / (rhoi + rho[j]))
-                            * (-xij.dot(g))
-                            / (xij.length_squared() + eta2);
+                        let kij =
+                            mean.of(nui, nu[j]) * (2.0 * m[j] / (rhoi + rho[j])) * (-xij.dot(g))
+                                / (xij.length_squared() + eta2);
                         sum += kij * (v[j] - vi);
                         diagonal += kij;
                     });
                     ctx.for_ghost(i, |gh, s, _, g| {
                         let xig = per.separation(xi, ghosts.position[gh]);
-                        let kig = mean.of(nui, nu[s]) * (2.0 * m[s] / (rhoi + rho[s]))
-                            * (-xig.dot(g))
-                            / (xig.length_squared() + eta2);
+                        let kig =
+                            mean.of(nui, nu[s]) * (2.0 * m[s] / (rhoi + rho[s])) * (-xig.dot(g))
+                                / (xig.length_squared() + eta2);
                         let image = if no_slip {
                             ghosts.no_slip_image(gh, v[s])
                         } else {

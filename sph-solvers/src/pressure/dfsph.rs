@@ -9,29 +9,40 @@ use super::{
 use crate::parallel::{CHUNK, deterministic_sum, fill_pairs};
 use crate::{FluidParticles, SolverError, StepContext};
 
+/// Fraction of the previous step's pressure the constant-density solve starts from.
+/// Fraction of the previous step's pressure the constant-density solve starts from. The warm
+/// start acts as memory (an integral term) in the loop between pressure and density: with the
+/// full previous pressure, a correction that pushed particles apart in one step is applied again
+/// in the next, and a tank at rest rings at the amplitude of the density tolerance (0.1 m/s in
+/// the closed hydrostatic tank); half of it forgets such corrections within a few steps.
+const WARM_START: Real = 0.5;
+
 /// Parameters of [`Dfsph`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DfsphParams {
     /// Average density error at which the constant-density solver stops, as a fraction of the
-    /// rest density (0.0005 = 0.05%).
+    /// rest density (0.0001 = 0.01%, the default of SPlisHSPlasH). The pressure field a solve
+    /// leaves is accurate to about `rho0 tolerance (dx / dt)^2`: at 0.05% the pressure of the
+    /// resting tank of the hydrostatic validation is off by 5%.
     pub density_tolerance: Real,
     /// Average `Drho/Dt` at which the divergence-free solver stops, as a fraction of
     /// `rho0 / dt` (0.001 = 0.1%).
     pub divergence_tolerance: Real,
-    /// Iterations of the constant-density solver: at least this many. 0 (the default) stops
-    /// as soon as the error is within tolerance, before any iteration: a solve that always
-    /// iterates corrects density noise far below its tolerance every step, and the steps add
-    /// up (see `min_divergence_iterations`).
+    /// Iterations of the constant-density solver: at least this many. Bender & Koschier ask
+    /// for 2; the default 0 stops as soon as the average error is within tolerance. The SPH
+    /// density of particle layers sliding past each other varies (by up to 9e-4 of the rest
+    /// density over half a spacing of slide with Wendland C2, 5e-4 with the cubic spline), and
+    /// a solve that always iterates corrects that variation at every step: a drag on any shear
+    /// flow, growing with the number of steps. Measured in the Poiseuille channel of
+    /// `tests/channel.rs` at 20 particles across: steady profile off by 3.9% with 2, 0.34%
+    /// with 0.
     pub min_density_iterations: usize,
     /// Iterations of the constant-density solver: at most this many.
     pub max_density_iterations: usize,
-    /// Iterations of the divergence-free solver: at least this many. 0 (the default) stops as
-    /// soon as the error is within tolerance. Measured on the Poiseuille channel at 40
-    /// particles across (`tests/channel.rs`): with at least one iteration every step the
-    /// solver removes half of the density rate that the shearing particle layers produce (SPH
-    /// density varies as layers slide past each other, far below the tolerance), which acts as
-    /// a drag growing with the number of steps: the centre-line speed ends 1.1% low at
-    /// `t = L^2 / nu`, against 0.02% with 0.
+    /// Iterations of the divergence-free solver: at least this many. Bender & Koschier ask for
+    /// 1; the default 0 stops when the average rate is within tolerance, for the reason given at
+    /// `min_density_iterations` (measured with 1: the centre-line speed of the Poiseuille
+    /// channel 1.1% low after one viscous time at 40 particles across).
     pub min_divergence_iterations: usize,
     /// Iterations of the divergence-free solver: at most this many.
     pub max_divergence_iterations: usize,
@@ -51,12 +62,19 @@ pub struct DfsphParams {
     /// that lattice jittered by 0.1, 0.2 and 0.3 dx (ARCHITECTURE.md has the analysis), so
     /// `omega < 0.58` there. The default 0.5 keeps a margin for disordered particles.
     pub relaxation: Real,
+    /// Factor from the solver's pressure to the pressure it reports: `M` of
+    /// `sph_kernels::LatticeSums::gradient_normalization`. The SPH pressure force of a linear
+    /// pressure field is `M` times its exact gradient on the particle lattice (1.04 for
+    /// Wendland C2 and 1.02 for the cubic spline at `h = 2 dx`), so the solver balances the
+    /// fluid's weight with `1 / M` of the physical pressure; velocities do not depend on this
+    /// factor, only the pressures in `FluidParticles::pressure` do.
+    pub pressure_scale: Real,
 }
 
 impl Default for DfsphParams {
     fn default() -> Self {
         Self {
-            density_tolerance: 0.0005,
+            density_tolerance: 0.0001,
             divergence_tolerance: 0.001,
             min_density_iterations: 0,
             max_density_iterations: 100,
@@ -66,6 +84,7 @@ impl Default for DfsphParams {
             warm_start: true,
             divergence_neighbor_fraction: 0.6,
             relaxation: 0.5,
+            pressure_scale: 1.0,
         }
     }
 }
@@ -157,6 +176,7 @@ impl Dfsph {
                 reason: "must lie in (0, 1]",
             });
         }
+        check("pressure_scale", params.pressure_scale)?;
         if !(0.0..=1.0).contains(&params.divergence_neighbor_fraction) {
             return Err(SolverError::InvalidParameter {
                 name: "divergence_neighbor_fraction",
@@ -272,12 +292,29 @@ impl Dfsph {
                 let full = sphere * rest[i] / mass[i];
                 *active = count as Real >= fraction * full;
             });
-        ghost_body_pressure(fluid, ctx, &mut self.ghost_body);
+        // The sources' latest pressure (the previous step's solve), in physical units; the result
+        // in the solver's units (see `DfsphParams::pressure_scale`).
+        let scale = self.params.pressure_scale;
+        let (kappa, rho) = (&self.kappa, &fluid.density);
+        ghost_body_pressure(
+            fluid,
+            ctx,
+            |s| kappa[s] * scale / rho[s],
+            &mut self.ghost_body,
+        );
+        let inverse = 1.0 / scale;
+        self.ghost_body.iter_mut().for_each(|b| *b *= inverse);
     }
 
     /// The density rate `R_i(v)` (see the type's documentation).
     #[inline(always)]
-    fn density_rate(&self, i: usize, velocity: &[Vector], mass: &[Real], ctx: &StepContext) -> Real {
+    fn density_rate(
+        &self,
+        i: usize,
+        velocity: &[Vector],
+        mass: &[Real],
+        ctx: &StepContext,
+    ) -> Real {
         let vi = velocity[i];
         let (neighbors, gradients, scale) = self.fluid_pairs(i, ctx);
         let mut s = 0.0;
@@ -346,8 +383,10 @@ impl Dfsph {
     /// (predicted density minus rest density, or the density rate), `None` for particles left
     /// out (their `kappa` stays zero). `scale = dt^2` (density) or `dt` (divergence) turns a
     /// residual into a `kappa` increment `omega residual alpha / scale`; the total `kappa` is
-    /// clamped at zero. Only compression counts towards the error. Returns the iterations and
-    /// the final average residual relative to the rest density.
+    /// clamped at zero. The error is the distance from complementarity: a particle's
+    /// compression, plus the expansion of a particle that still carries pressure (an
+    /// over-pressure a warm start can bring, up to what its own pressure accounts for).
+    /// Returns the iterations and the final average residual relative to the rest density.
     #[allow(clippy::too_many_arguments)]
     fn iterate(
         &mut self,
@@ -378,10 +417,18 @@ impl Dfsph {
                     .enumerate()
                     .for_each(|(i, ((r, dk), kappa))| match source(this, i, f) {
                         Some(e) => {
+                            // Distance from complementarity: compression, plus the expansion
+                            // of a particle that still has pressure, up to what removing that
+                            // pressure would undo (`kappa scale / alpha` in density units).
+                            let undo = if this.alpha[i] > 0.0 {
+                                *kappa * scale / this.alpha[i]
+                            } else {
+                                0.0
+                            };
+                            *r = e.max(0.0) + (-e).max(0.0).min(undo);
                             let next = (*kappa + omega * e * this.alpha[i] / scale).max(0.0);
                             *dk = (next - *kappa) / rho[i];
                             *kappa = next;
-                            *r = e.max(0.0);
                         }
                         None => {
                             *dk = -*kappa / rho[i];
@@ -432,35 +479,25 @@ fn pairs_of<'s>(
 }
 
 impl Dfsph {
-    /// Applies the previous step's `kappa` as the starting pressure, only to the particles that
-    /// the current velocities compress (`source > 0` before any pressure acts): elsewhere it
-    /// would push apart particles that no longer need it, and with a solve that stops as soon
-    /// as the error is within tolerance, it would stay applied step after step.
-    fn warm_start(
-        &mut self,
-        fluid: &mut FluidParticles,
-        ctx: &StepContext,
-        divergence: bool,
-        source: impl Fn(&Self, usize, &FluidParticles) -> Option<Real> + Sync,
-    ) {
+    /// Applies the previous step's `kappa` as the starting pressure (zero for particles left
+    /// out of the solve). Where it is too strong, the iterations take it back: the error they
+    /// measure includes over-pressure.
+    fn warm_start(&mut self, fluid: &mut FluidParticles, ctx: &StepContext, divergence: bool) {
         let mut kappa = std::mem::take(if divergence {
             &mut self.kappa_v
         } else {
             &mut self.kappa
         });
-        if self.params.warm_start {
+        if self.params.warm_start && !divergence {
             let mut k = std::mem::take(&mut self.increment);
             {
                 let f = &*fluid;
-                let this = &*self;
                 k.par_iter_mut()
                     .zip(kappa.par_iter_mut())
                     .with_min_len(CHUNK)
                     .enumerate()
                     .for_each(|(i, (k, kappa))| {
-                        if !source(this, i, f).is_some_and(|e| e > 0.0) {
-                            *kappa = 0.0;
-                        }
+                        *kappa *= WARM_START;
                         *k = *kappa / f.density[i];
                     });
             }
@@ -498,7 +535,7 @@ impl PressureSolver for Dfsph {
         let source = |this: &Self, i: usize, f: &FluidParticles| {
             this.divergence_active[i].then(|| this.density_rate(i, &f.velocity, &f.mass, ctx))
         };
-        self.warm_start(fluid, ctx, true, source);
+        self.warm_start(fluid, ctx, true);
         let mut kappa_v = std::mem::take(&mut self.kappa_v);
         let (iterations, error) = self.iterate(
             fluid,
@@ -534,7 +571,7 @@ impl PressureSolver for Dfsph {
             let rate = this.density_rate(i, &f.velocity, &f.mass, ctx);
             Some(f.density[i] + dt * rate - f.rest_density[i])
         };
-        self.warm_start(fluid, ctx, false, source);
+        self.warm_start(fluid, ctx, false);
         let mut kappa = std::mem::take(&mut self.kappa);
         let (iterations, error) = self.iterate(
             fluid,
@@ -547,14 +584,15 @@ impl PressureSolver for Dfsph {
             source,
         );
         self.kappa = kappa;
-        // Pressure applied in this step by the constant-density solve: p_i = kappa_i rho_i.
-        let rho = &fluid.density;
+        // Pressure applied in this step by the constant-density solve: p_i = kappa_i rho_i, in
+        // physical units.
+        let (rho, scale) = (&fluid.density, self.params.pressure_scale);
         fluid
             .pressure
             .par_iter_mut()
             .zip(self.kappa.par_iter())
             .enumerate()
-            .for_each(|(i, (p, kappa))| *p = kappa * rho[i]);
+            .for_each(|(i, (p, kappa))| *p = kappa * rho[i] * scale);
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
         // The wall force of the step: both solves' coefficients and the images' hydrostatic part.
         let with_v = self.params.divergence_solve && self.kappa_v.len() == n;

@@ -93,12 +93,19 @@ pub(crate) fn check_finite(
 }
 
 /// The hydrostatic part of the pressure coefficient of every mirror image:
-/// `max(0, g . (x_g - x_s)) / rho0_s`, the pressure difference of a resting fluid between the
-/// image and its source, in units of `p / rho^2`. Added to the image's mirrored coefficient, it
-/// continues the fluid's weight across the face, so that the first fluid layer above a floor is
-/// held up by the same pressure gradient as the bulk; clamped at zero, so that a face above the
-/// fluid (a lid) never pulls. Fills `out` (one entry per ghost).
-pub(crate) fn ghost_body_pressure(fluid: &FluidParticles, ctx: &StepContext, out: &mut Vec<Real>) {
+/// `b_g = max(g . (x_g - x_s) / rho0_s, -k_s)`, the pressure difference of a resting fluid
+/// between the image and its source, in units of `p / rho^2`. Added to the image's mirrored
+/// coefficient `k_s`, it continues the fluid's pressure gradient across the face: below a floor
+/// the image is under more pressure, so the first fluid layer is held up by the same gradient as
+/// the bulk; above a lid that the fluid presses against it is under less, down to zero and never
+/// below, so a lid never pulls (`k_s` is `pressure(s)`, the source's latest coefficient). Fills
+/// `out` (one entry per ghost).
+pub(crate) fn ghost_body_pressure(
+    fluid: &FluidParticles,
+    ctx: &StepContext,
+    pressure: impl Fn(usize) -> Real + Sync,
+    out: &mut Vec<Real>,
+) {
     use rayon::prelude::*;
     let ghosts = &ctx.neighborhood.ghosts;
     out.clear();
@@ -114,7 +121,8 @@ pub(crate) fn ghost_body_pressure(fluid: &FluidParticles, ctx: &StepContext, out
         .enumerate()
         .for_each(|(k, b)| {
             let s = ghosts.source[k] as usize;
-            *b = g.dot(per.separation(ghosts.position[k], x[s])).max(0.0) / rest[s];
+            let difference = g.dot(per.separation(ghosts.position[k], x[s])) / rest[s];
+            *b = difference.max(-pressure(s).max(0.0));
         });
 }
 

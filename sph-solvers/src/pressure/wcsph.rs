@@ -15,6 +15,11 @@ pub struct WcsphParams {
     pub exponent: Real,
     /// Acoustic CFL factor: `dt <= cfl * 2r / c_s`.
     pub acoustic_cfl: Real,
+    /// `M` of `sph_kernels::LatticeSums::gradient_normalization`: the pressure force is
+    /// divided by it, so that a linear pressure field on the particle lattice exerts exactly
+    /// its gradient and a fluid at rest takes the hydrostatic pressure (1 = the plain SPH
+    /// force).
+    pub gradient_normalization: Real,
 }
 
 impl Default for WcsphParams {
@@ -23,6 +28,7 @@ impl Default for WcsphParams {
             speed_of_sound: 30.0,
             exponent: 7.0,
             acoustic_cfl: 0.4,
+            gradient_normalization: 1.0,
         }
     }
 }
@@ -54,6 +60,7 @@ impl Wcsph {
         positive("speed_of_sound", params.speed_of_sound)?;
         positive("exponent", params.exponent)?;
         positive("acoustic_cfl", params.acoustic_cfl)?;
+        positive("gradient_normalization", params.gradient_normalization)?;
         Ok(Self {
             params,
             p_over_rho2: Vec::new(),
@@ -104,9 +111,10 @@ impl PressureSolver for Wcsph {
         fluid: &mut FluidParticles,
         ctx: &StepContext,
     ) -> Result<SolveReport, SolverError> {
-        let dt = ctx.dt;
-        ghost_body_pressure(fluid, ctx, &mut self.ghost_body);
-        let (k, body) = (&self.p_over_rho2, &self.ghost_body);
+        let dt = ctx.dt / self.params.gradient_normalization;
+        let k = &self.p_over_rho2;
+        ghost_body_pressure(fluid, ctx, |s| k[s], &mut self.ghost_body);
+        let body = &self.ghost_body;
         let (mass, rest, volume) = (&fluid.mass, &fluid.rest_density, &ctx.boundary.volume);
         fluid
             .velocity
@@ -123,7 +131,8 @@ impl PressureSolver for Wcsph {
                 a -= 2.0 * rest[i] * k[i] * gb;
                 *v += dt * a;
             });
-        self.boundary_force = boundary_force(fluid, ctx, k, Some(body), 2.0);
+        self.boundary_force =
+            boundary_force(fluid, ctx, k, Some(body), 2.0) / self.params.gradient_normalization;
         Ok(SolveReport::default())
     }
 
