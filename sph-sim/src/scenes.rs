@@ -17,7 +17,7 @@ pub const BUILTIN: [(&str, &str); 4] = [
     ),
     (
         "martin-moyce",
-        "quasi-2D column collapse of Martin & Moyce (1952), a = 2.25 in, height 2a, periodic in z, effective viscosity 4e-4 m^2/s",
+        "quasi-2D column collapse of Martin & Moyce (1952), a = 2.25 in, height 2a, periodic in z, water",
     ),
     (
         "bench-dam-break",
@@ -85,24 +85,10 @@ pub fn hydrostatic(r: Real, depth: Real) -> Scene {
 /// Column width `a` of the Martin & Moyce (1952) experiment (2.25 in).
 pub const MARTIN_MOYCE_A: Real = 0.05715;
 
-/// Effective kinematic viscosity of the Martin & Moyce scene (m^2/s): `Re = sqrt(g a) a / nu`
-/// of about 100.
-///
-/// Water's `nu = 1e-6` leaves the simulated front ahead of the measured one at every point, by
-/// an RMS of 0.35 to 0.38 in `Z/a` at 20 particles per `a` (the value shifts with round-off
-/// between builds): what slows the real surge is the friction of the floor under its thin,
-/// turbulent tip, whose boundary layer (well under a millimetre) no SPH resolution here reaches.
-/// An effective viscosity with no-slip walls stands in for that dissipation. Measured with
-/// `cargo test -p sph-sim --profile release-test --test martin_moyce -- --include-ignored
-/// --nocapture`: the RMS is 0.13 at 20 and 0.14 at 30 particles per `a` with this value, so it
-/// is a model constant rather than a resolution effect; at 20 per `a` it is 0.18 for
-/// `nu = 1e-4`, 0.12 for 2e-4, 0.19 for 6e-4 and 0.30 for 1e-3.
-pub const MARTIN_MOYCE_EFFECTIVE_VISCOSITY: Real = 4.0e-4;
-
 /// Martin & Moyce (1952) column collapse, quasi-2D: a column of width `a` and height `2a`,
 /// `per_a` particles across `a`, a periodic slab `layers` particles thick in z, in a tank 15a
-/// long and 3a high, water with the [`MARTIN_MOYCE_EFFECTIVE_VISCOSITY`] and no-slip walls.
-/// Runs to `T = t sqrt(2g/a) = 9.5`.
+/// long and 3a high, water (`nu = 1e-6 m^2/s`) with no-slip walls. Runs to
+/// `T = t sqrt(2g/a) = 9.5`.
 pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
     let a = MARTIN_MOYCE_A;
     let dx = a / per_a as Real;
@@ -113,15 +99,10 @@ pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
         .description(
             "Martin & Moyce (1952), Phil. Trans. R. Soc. A 244: collapse of a liquid column of \
              width a = 2.25 in and height 2a. Compare the surge front Z/a against \
-             T = t sqrt(2 g / a) with shared/data/martin_moyce_1952_n2_2.csv. Water with an \
-             effective viscosity of 4e-4 m^2/s standing in for the floor friction under the \
-             surge tip.",
+             T = t sqrt(2 g / a) with data/martin_moyce_1952_n2_2.csv.",
         )
         .particle_radius(0.5 * dx)
-        .material(Material {
-            viscosity: MARTIN_MOYCE_EFFECTIVE_VISCOSITY,
-            ..Material::water()
-        })
+        .material(Material::water())
         .periodic([0.0, 0.0, 0.0], [0.0, 0.0, thickness], [false, false, true])
         .fluid_box("water", [0.0, 0.0, 0.0], [a, 2.0 * a, thickness])
         .boundary(Boundary::Container {

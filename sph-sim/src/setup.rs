@@ -824,6 +824,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         .unwrap_or_else(|| 10.0 * (2.0 * g * extent).sqrt().max(v0_max).max(h / 1.0));
 
     // Solvers.
+    let enclosed = is_enclosed(scene, &walls, &boundary, &periodicity);
     let sums = scene.kernel.visit(h, Sums { dx });
     let pressure: Box<dyn PressureSolver> = match scene.pressure {
         PressureConfig::Dfsph {
@@ -840,6 +841,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             Dfsph::new(DfsphParams {
                 relaxation: relaxation.unwrap_or(1.4 / sums.pressure_eigenvalue),
                 pressure_scale: sums.gradient_normalization,
+                enclosed,
                 density_tolerance,
                 divergence_tolerance,
                 min_density_iterations,
@@ -860,6 +862,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 speed_of_sound,
                 exponent,
                 gradient_normalization: sums.gradient_normalization,
+                clamp: !enclosed,
                 ..WcsphParams::default()
             })
             .map_err(|e| c.err("pressure", e.to_string()))?,
@@ -926,6 +929,43 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         time_stepping,
         initial_dt,
     })
+}
+
+/// Whether the fluid fills a domain it cannot leave: every axis periodic or closed at both ends
+/// by the faces of one container, no obstacle inside, and fluid boxes that add up to the
+/// domain's volume (within 0.1%). The pressure solvers then allow tension (see
+/// `DfsphParams::enclosed`).
+fn is_enclosed(
+    scene: &Scene,
+    walls: &MirrorWalls,
+    boundary: &BoundaryParticles,
+    periodicity: &Periodicity,
+) -> bool {
+    if !boundary.is_empty() || walls.boxes().len() > 1 {
+        return false;
+    }
+    let container = walls.boxes().first();
+    let mut volume = 1.0;
+    for a in 0..3 {
+        let length = if periodicity.is_axis_periodic(a) {
+            periodicity.length()[a]
+        } else if let Some(c) = container.filter(|c| c.walls().min[a] && c.walls().max[a]) {
+            c.inner().size()[a]
+        } else {
+            return false;
+        };
+        volume *= length;
+    }
+    let mut fluid = 0.0;
+    for block in &scene.fluids {
+        match &block.shape {
+            FluidShape::Box { min, max } => {
+                fluid += (0..3).map(|a| max[a] - min[a]).product::<Real>();
+            }
+            FluidShape::Sphere { .. } => return false,
+        }
+    }
+    fluid >= 0.999 * volume
 }
 
 /// Index of the fluid block that particle id `id` was sampled from.

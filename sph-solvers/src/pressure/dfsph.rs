@@ -69,6 +69,13 @@ pub struct DfsphParams {
     /// fluid's weight with `1 / M` of the physical pressure; velocities do not depend on this
     /// factor, only the pressures in `FluidParticles::pressure` do.
     pub pressure_scale: Real,
+    /// Whether the fluid fills a domain it cannot leave (every axis periodic or walled at both
+    /// ends, no free surface). The constraints are then two-sided, `rho_i + dt R_i = rho0_i`
+    /// and `R_i = 0`, with their mean taken out (it cannot be corrected: the fluid's volume is
+    /// fixed), and pressure may fall below zero, as in a sealed box or a periodic flow, where
+    /// only pressure differences act. Elsewhere the pressure is clamped at zero and only
+    /// compression is corrected, which lets a free surface open up.
+    pub enclosed: bool,
 }
 
 impl Default for DfsphParams {
@@ -85,6 +92,7 @@ impl Default for DfsphParams {
             divergence_neighbor_fraction: 0.6,
             relaxation: 0.5,
             pressure_scale: 1.0,
+            enclosed: false,
         }
     }
 }
@@ -403,20 +411,49 @@ impl Dfsph {
         let omega = self.params.relaxation;
         let mut increment = std::mem::take(&mut self.increment);
         let mut iterations = 0;
+        let enclosed = self.params.enclosed;
         let error = loop {
             {
                 let f = &*fluid;
                 let rho = &f.density;
                 let mut residual = std::mem::take(&mut self.residual);
                 let this = &*self;
+                // Raw residuals; NaN marks the particles left out.
+                residual
+                    .par_iter_mut()
+                    .with_min_len(CHUNK)
+                    .enumerate()
+                    .for_each(|(i, r)| *r = source(this, i, f).unwrap_or(Real::NAN));
+                // In an enclosed domain the mean residual cannot be removed (the fluid's volume
+                // is fixed): the solve takes out the rest.
+                let mean = if enclosed {
+                    let r = &residual;
+                    let sum = deterministic_sum(n, |i| if r[i].is_nan() { 0.0 } else { r[i] });
+                    let count = deterministic_sum(n, |i| if r[i].is_nan() { 0.0 } else { 1.0 });
+                    if count > 0.0 { sum / count } else { 0.0 }
+                } else {
+                    0.0
+                };
                 residual
                     .par_iter_mut()
                     .zip(increment.par_iter_mut())
                     .zip(kappa.par_iter_mut())
                     .with_min_len(CHUNK)
                     .enumerate()
-                    .for_each(|(i, ((r, dk), kappa))| match source(this, i, f) {
-                        Some(e) => {
+                    .for_each(|(i, ((r, dk), kappa))| {
+                        if r.is_nan() {
+                            *dk = -*kappa / rho[i];
+                            *kappa = 0.0;
+                            *r = 0.0;
+                            return;
+                        }
+                        let e = *r - mean;
+                        let step = omega * e * this.alpha[i] / scale;
+                        let next = if enclosed {
+                            // Two-sided: tension is allowed where nothing can open up.
+                            *r = e.abs();
+                            *kappa + step
+                        } else {
                             // Distance from complementarity: compression, plus the expansion
                             // of a particle that still has pressure, up to what removing that
                             // pressure would undo (`kappa scale / alpha` in density units).
@@ -426,15 +463,10 @@ impl Dfsph {
                                 0.0
                             };
                             *r = e.max(0.0) + (-e).max(0.0).min(undo);
-                            let next = (*kappa + omega * e * this.alpha[i] / scale).max(0.0);
-                            *dk = (next - *kappa) / rho[i];
-                            *kappa = next;
-                        }
-                        None => {
-                            *dk = -*kappa / rho[i];
-                            *kappa = 0.0;
-                            *r = 0.0;
-                        }
+                            (*kappa + step).max(0.0)
+                        };
+                        *dk = (next - *kappa) / rho[i];
+                        *kappa = next;
                     });
                 self.residual = residual;
             }

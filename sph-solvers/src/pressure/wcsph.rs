@@ -20,6 +20,10 @@ pub struct WcsphParams {
     /// its gradient and a fluid at rest takes the hydrostatic pressure (1 = the plain SPH
     /// force).
     pub gradient_normalization: Real,
+    /// Whether the pressure is clamped at zero (a free surface). Off in a domain the fluid
+    /// fills (see `DfsphParams::enclosed`), where only pressure differences act and tension
+    /// must be allowed.
+    pub clamp: bool,
 }
 
 impl Default for WcsphParams {
@@ -29,6 +33,7 @@ impl Default for WcsphParams {
             exponent: 7.0,
             acoustic_cfl: 0.4,
             gradient_normalization: 1.0,
+            clamp: true,
         }
     }
 }
@@ -87,6 +92,11 @@ impl PressureSolver for Wcsph {
     ) -> Result<SolveReport, SolverError> {
         let c2 = self.params.speed_of_sound * self.params.speed_of_sound;
         let gamma = self.params.exponent;
+        let floor = if self.params.clamp {
+            0.0
+        } else {
+            Real::NEG_INFINITY
+        };
         let (density, rest) = (&fluid.density, &fluid.rest_density);
         fluid
             .pressure
@@ -94,7 +104,7 @@ impl PressureSolver for Wcsph {
             .enumerate()
             .for_each(|(i, p)| {
                 let b = rest[i] * c2 / gamma;
-                *p = (b * ((density[i] / rest[i]).powf(gamma) - 1.0)).max(0.0);
+                *p = (b * ((density[i] / rest[i]).powf(gamma) - 1.0)).max(floor);
             });
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
         super::fit(&mut self.p_over_rho2, fluid.len());
@@ -112,8 +122,13 @@ impl PressureSolver for Wcsph {
         ctx: &StepContext,
     ) -> Result<SolveReport, SolverError> {
         let dt = ctx.dt / self.params.gradient_normalization;
-        let k = &self.p_over_rho2;
-        ghost_body_pressure(fluid, ctx, |s| k[s], &mut self.ghost_body);
+        let (k, clamp) = (&self.p_over_rho2, self.params.clamp);
+        ghost_body_pressure(
+            fluid,
+            ctx,
+            |s| if clamp { k[s] } else { Real::INFINITY },
+            &mut self.ghost_body,
+        );
         let body = &self.ghost_body;
         let (mass, rest, volume) = (&fluid.mass, &fluid.rest_density, &ctx.boundary.volume);
         fluid
