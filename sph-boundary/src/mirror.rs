@@ -136,7 +136,7 @@ impl MirrorBox {
     /// Coordinate of face `2 axis + side`.
     #[inline(always)]
     fn face_coordinate(&self, face: usize) -> Real {
-        if face % 2 == 0 {
+        if face.is_multiple_of(2) {
             self.inner.min[face / 2]
         } else {
             self.inner.max[face / 2]
@@ -146,7 +146,7 @@ impl MirrorBox {
     /// Whether face `2 axis + side` carries a wall.
     #[inline(always)]
     fn has_wall(&self, face: usize) -> bool {
-        if face % 2 == 0 {
+        if face.is_multiple_of(2) {
             self.walls.min[face / 2]
         } else {
             self.walls.max[face / 2]
@@ -341,7 +341,7 @@ impl MirrorWalls {
                             continue;
                         }
                         // Distance from the face, positive inside.
-                        let inward: Real = if face % 2 == 0 { 1.0 } else { -1.0 };
+                        let inward: Real = if face.is_multiple_of(2) { 1.0 } else { -1.0 };
                         let d = inward * (x[axis] - b.face_coordinate(face));
                         if d < min_distance && d > -window {
                             x[axis] = b.face_coordinate(face) + inward * min_distance;

@@ -150,27 +150,17 @@ fn writer_errors_name_the_file() {
     );
 }
 
-/// Where the project's shared data folder is: `$SPH_SHARED_DIR`, or `shared/` beside or
-/// inside the workspace.
-fn shared_data(name: &str) -> PathBuf {
-    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut candidates = Vec::new();
-    if let Some(dir) = std::env::var_os("SPH_SHARED_DIR") {
-        candidates.push(PathBuf::from(dir).join("data").join(name));
-    }
-    candidates.push(workspace.join("../shared/data").join(name));
-    candidates.push(workspace.join("shared/data").join(name));
-    candidates.push(Path::new("/work/shared/data").join(name));
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .cloned()
-        .unwrap_or_else(|| panic!("{name} not found; looked at {candidates:?}"))
+/// A file of the repository's `data/` folder (reference data with its sources, see
+/// `data/README.md`).
+fn repository_data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../data")
+        .join(name)
 }
 
 #[test]
 fn loads_the_martin_moyce_reference_data() {
-    let path = shared_data("martin_moyce_1952_n2_2.csv");
+    let path = repository_data("martin_moyce_1952_n2_2.csv");
     let table = read_csv(&path).unwrap();
     assert_eq!(table.names, ["T", "Z_over_a"]);
     assert_eq!(table.len(), 15);

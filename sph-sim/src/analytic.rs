@@ -1,4 +1,4 @@
-//! Reference solutions for the validation cases (`../shared/spec/VALIDATION.md`).
+//! Reference solutions for the validation cases (`docs/VALIDATION.md`).
 //!
 //! Everything here is a closed-form or semi-analytic solution of the continuum equations,
 //! written as plain functions of [`Real`] so that a test can evaluate the reference at each

@@ -318,14 +318,14 @@ pub enum PressureConfig {
         /// Run the divergence-free solver (on by default, as Bender & Koschier's algorithm).
         #[serde(default = "default_true")]
         divergence_solve: bool,
-        /// Warm-start both solvers from the previous step.
+        /// Start the constant-density solve from half the previous step's pressure.
         #[serde(default = "default_true")]
         warm_start: bool,
         /// Relaxation factor of the projected Jacobi iterations, in (0, 1] (see
         /// `sph_solvers::DfsphParams::relaxation`). Unset, it follows from the kernel and the
         /// support: `1.4 / lambda_max`, with `lambda_max` the largest eigenvalue of the
-        /// diagonally scaled pressure operator on the particle lattice (0.50 for the cubic
-        /// spline at `h = 2 dx`, 0.29 at `h = 2.6 dx`), so that the iteration converges with a
+        /// diagonally scaled pressure operator on the particle lattice (0.54 for Wendland C2
+        /// and 0.50 for the cubic spline at `h = 2 dx`, 0.33 and 0.29 at `h = 2.6 dx`), so that the iteration converges with a
         /// margin for disordered particles.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         relaxation: Option<Real>,

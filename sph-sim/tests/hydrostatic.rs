@@ -133,13 +133,13 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
         },
     );
     let (mut num, mut den, mut rho, mut count) = (0.0, 0.0, 0.0, 0usize);
-    for i in 0..n {
+    for (i, p) in smooth.iter().enumerate() {
         let y = f.position[i].y;
         if y >= depth - 2.0 * h {
             continue;
         }
         let reference = 1000.0 * G * (depth - y);
-        num += (smooth[i] - reference).powi(2);
+        num += (p - reference).powi(2);
         den += reference * reference;
         rho += f.density[i] / f.rest_density[i];
         count += 1;
@@ -220,31 +220,33 @@ fn dfsph_closed_tank() {
     assert_dfsph_tolerances(&o);
 }
 
-/// A closed box completely filled with water: no free surface, so the pressure level is set by
-/// the constraint alone (the clamp at zero puts the least pressure under the lid). It stays in
-/// the box and carries its weight for 10 s; the residual speed is printed.
+/// A closed box completely filled with water: no free surface, so the constraints are
+/// two-sided and the pressure level is free; the solver sets it so that the least pressure is
+/// zero (under the lid), which makes it the hydrostatic pressure of the tank with a free surface
+/// at the lid. It stays in the box, carries its weight and matches that pressure for 10 s; the
+/// residual speed is printed.
 #[test]
 fn dfsph_full_closed_box() {
+    let o = run(full_box(), PressureConfig::dfsph(), 10.0, FULL_HEIGHT);
+    report("DFSPH full box", &o);
+    assert_dfsph_tolerances(&o);
+}
+
+const FULL_HEIGHT: Real = 0.3;
+
+fn full_box() -> Scene {
     let mut scene = tank(true);
-    let height = 0.3;
     scene.fluids[0].shape = sph_sim::scene::FluidShape::Box {
         min: [0.0; 3],
-        max: [0.2, height, 0.2],
+        max: [0.2, FULL_HEIGHT, 0.2],
     };
     scene.boundaries = vec![Boundary::Container {
         min: [0.0; 3],
-        max: [0.2, height, 0.2],
+        max: [0.2, FULL_HEIGHT, 0.2],
         open: Vec::new(),
         moving: Vec::new(),
     }];
-    let o = run(scene, PressureConfig::dfsph(), 10.0, height);
-    report("DFSPH full box", &o);
-    assert_eq!(o.escaped, 0);
-    assert!(
-        (o.floor_force_ratio - 1.0).abs() <= 0.02,
-        "floor force / weight {}",
-        o.floor_force_ratio
-    );
+    scene
 }
 
 /// The WCSPH tolerances of VALIDATION.md section 1 for speed of sound `c`.
@@ -282,4 +284,21 @@ fn wcsph_closed_tank() {
     let o = run(tank(true), PressureConfig::wcsph(c), 3.0, DEPTH);
     report("WCSPH closed", &o);
     assert_wcsph_tolerances(&o, c);
+}
+
+/// The filled box with WCSPH: the state equation's pressure shifted so that its least value is
+/// zero (the level is free in a sealed box). The mean density is the rest density here, so the
+/// compression check of the open tanks does not apply; pressure, floor force and containment do.
+#[test]
+fn wcsph_full_closed_box() {
+    let c = 10.0 * (2.0 * G * FULL_HEIGHT).sqrt();
+    let o = run(full_box(), PressureConfig::wcsph(c), 3.0, FULL_HEIGHT);
+    report("WCSPH full box", &o);
+    assert!(o.pressure_l2 <= 0.10, "pressure L2 {}", o.pressure_l2);
+    assert!(
+        (o.floor_force_ratio - 1.0).abs() <= 0.02,
+        "floor force / weight {}",
+        o.floor_force_ratio
+    );
+    assert_eq!(o.escaped, 0);
 }

@@ -2,7 +2,7 @@
 //! the pressure solver aims at.
 
 use proptest::prelude::*;
-use sph_sim::scene::{Boundary, PressureConfig, Scene};
+use sph_sim::scene::{Boundary, Scene};
 use sph_sim::{Material, Real, Simulation};
 
 /// A sealed box of any size with a block of water thrown at its far corner.

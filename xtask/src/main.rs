@@ -139,11 +139,6 @@ fn ci() -> Result<()> {
         }
         print!("{}", String::from_utf8_lossy(&out.stdout));
     }
-    let shared = root().join("../shared/data");
-    match shared.canonicalize() {
-        Ok(p) if p.is_dir() => println!("shared data: {}", p.display()),
-        _ => println!("shared data: ../shared/data not found (tests that need it say so)"),
-    }
     let mut times = Vec::new();
     for check in &CHECKS {
         println!(

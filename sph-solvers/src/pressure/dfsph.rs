@@ -9,7 +9,6 @@ use super::{
 use crate::parallel::{CHUNK, deterministic_sum, fill_pairs};
 use crate::{FluidParticles, SolverError, StepContext};
 
-/// Fraction of the previous step's pressure the constant-density solve starts from.
 /// Fraction of the previous step's pressure the constant-density solve starts from. The warm
 /// start acts as memory (an integral term) in the loop between pressure and density: with the
 /// full previous pressure, a correction that pushed particles apart in one step is applied again
@@ -49,7 +48,8 @@ pub struct DfsphParams {
     /// Whether the divergence-free solver runs (Bender & Koschier's algorithm has it; on by
     /// default).
     pub divergence_solve: bool,
-    /// Whether both solvers start from the previous step's pressures.
+    /// Whether the constant-density solve starts from half the previous step's pressure (the
+    /// divergence-free solve always starts from zero; ARCHITECTURE.md says why).
     pub warm_start: bool,
     /// Particles with fewer neighbours (fluid, images and boundary) than this fraction of a full
     /// neighbourhood (`4/3 pi h^3 / V_i`) are left out of the divergence-free solve: at the free
@@ -58,23 +58,26 @@ pub struct DfsphParams {
     /// Relaxation factor `omega` of the projected Jacobi updates
     /// `kappa_i <- max(0, kappa_i + omega alpha_i r_i / dt^2)`. The iteration converges for
     /// `omega < 2 / lambda_max`, `lambda_max` the largest eigenvalue of the diagonally scaled
-    /// pressure operator: 2.81 on the simple cubic lattice at `h = 2 dx`, 3.0, 3.2 and 3.4 on
-    /// that lattice jittered by 0.1, 0.2 and 0.3 dx (ARCHITECTURE.md has the analysis), so
-    /// `omega < 0.58` there. The default 0.5 keeps a margin for disordered particles.
+    /// pressure operator (`sph_kernels::LatticeSums::pressure_eigenvalue`). At `h = 2 dx` it is
+    /// 2.60 for Wendland C2 and 2.81 for the cubic spline on the simple cubic lattice, and with
+    /// the cubic spline 3.0, 3.2 and 3.4 on that lattice jittered by 0.1, 0.2 and 0.3 dx
+    /// (ARCHITECTURE.md has the analysis). Scenes set `1.4 / lambda_max` (0.54 and 0.50); the
+    /// default 0.5 is the cubic spline's.
     pub relaxation: Real,
     /// Factor from the solver's pressure to the pressure it reports: `M` of
     /// `sph_kernels::LatticeSums::gradient_normalization`. The SPH pressure force of a linear
-    /// pressure field is `M` times its exact gradient on the particle lattice (1.04 for
-    /// Wendland C2 and 1.02 for the cubic spline at `h = 2 dx`), so the solver balances the
+    /// pressure field is `M` times its exact gradient on the particle lattice (0.950 for
+    /// Wendland C2 and 1.020 for the cubic spline at `h = 2 dx`), so the solver balances the
     /// fluid's weight with `1 / M` of the physical pressure; velocities do not depend on this
     /// factor, only the pressures in `FluidParticles::pressure` do.
     pub pressure_scale: Real,
     /// Whether the fluid fills a domain it cannot leave (every axis periodic or walled at both
     /// ends, no free surface). The constraints are then two-sided, `rho_i + dt R_i = rho0_i`
     /// and `R_i = 0`, with their mean taken out (it cannot be corrected: the fluid's volume is
-    /// fixed), and pressure may fall below zero, as in a sealed box or a periodic flow, where
-    /// only pressure differences act. Elsewhere the pressure is clamped at zero and only
-    /// compression is corrected, which lets a free surface open up.
+    /// fixed), so that expansion is corrected as well as compression, as a sealed box or a
+    /// periodic flow needs. The pressure level is free there; each solve sets its least
+    /// pressure to zero. Elsewhere the pressure is clamped at zero and only compression is
+    /// corrected, which lets a free surface open up.
     pub enclosed: bool,
 }
 
@@ -424,8 +427,6 @@ impl Dfsph {
                     .with_min_len(CHUNK)
                     .enumerate()
                     .for_each(|(i, r)| *r = source(this, i, f).unwrap_or(Real::NAN));
-                // In an enclosed domain the mean residual cannot be removed (the fluid's volume
-                // is fixed): the solve takes out the rest.
                 let mean = if enclosed {
                     let r = &residual;
                     let sum = deterministic_sum(n, |i| if r[i].is_nan() { 0.0 } else { r[i] });
@@ -487,7 +488,38 @@ impl Dfsph {
             iterations += 1;
         };
         self.increment = increment;
+        if enclosed {
+            self.lift_to_zero(fluid, ctx, kappa);
+        }
         (iterations, error)
+    }
+
+    /// Sets the level of an enclosed fluid's pressure, which the two-sided constraints leave
+    /// free: the lowest `kappa` becomes zero, so the fluid carries no tension. (The SPH
+    /// pressure force turns attractive under tension and clumps particles: a sealed, filled
+    /// tank under gravity does so within 0.2 s when its pressure is left around zero mean.)
+    /// The uniform lift is applied to the velocities as well; it acts only where the
+    /// particles are not evenly spaced, and pushes them towards even spacing.
+    fn lift_to_zero(&mut self, fluid: &mut FluidParticles, ctx: &StepContext, kappa: &mut [Real]) {
+        let lowest = kappa
+            .par_iter()
+            .copied()
+            .reduce(|| Real::INFINITY, Real::min);
+        if lowest.is_nan() || lowest >= 0.0 {
+            return;
+        }
+        let mut increment = std::mem::take(&mut self.increment);
+        let rho = &fluid.density;
+        increment
+            .par_iter_mut()
+            .zip(kappa.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (dk, kappa))| {
+                *kappa -= lowest;
+                *dk = -lowest / rho[i];
+            });
+        self.apply(&mut fluid.velocity, &fluid.mass, &increment, ctx);
+        self.increment = increment;
     }
 }
 

@@ -21,8 +21,10 @@ pub struct WcsphParams {
     /// force).
     pub gradient_normalization: Real,
     /// Whether the pressure is clamped at zero (a free surface). Off in a domain the fluid
-    /// fills (see `DfsphParams::enclosed`), where only pressure differences act and tension
-    /// must be allowed.
+    /// fills (see `DfsphParams::enclosed`), where only pressure differences act: the state
+    /// equation's pressures are then shifted so that the least is zero, the fluid's pressure
+    /// level being free there (a uniform background pressure, which keeps the fluid out of
+    /// tension).
     pub clamp: bool,
 }
 
@@ -92,21 +94,28 @@ impl PressureSolver for Wcsph {
     ) -> Result<SolveReport, SolverError> {
         let c2 = self.params.speed_of_sound * self.params.speed_of_sound;
         let gamma = self.params.exponent;
-        let floor = if self.params.clamp {
-            0.0
-        } else {
-            Real::NEG_INFINITY
-        };
         let (density, rest) = (&fluid.density, &fluid.rest_density);
+        let clamp = self.params.clamp;
         fluid
             .pressure
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, p)| {
                 let b = rest[i] * c2 / gamma;
-                *p = (b * ((density[i] / rest[i]).powf(gamma) - 1.0)).max(floor);
+                let p_eos = b * ((density[i] / rest[i]).powf(gamma) - 1.0);
+                *p = if clamp { p_eos.max(0.0) } else { p_eos };
             });
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
+        if !self.params.clamp {
+            let lowest = fluid
+                .pressure
+                .par_iter()
+                .copied()
+                .reduce(|| Real::INFINITY, Real::min);
+            if lowest < 0.0 {
+                fluid.pressure.par_iter_mut().for_each(|p| *p -= lowest);
+            }
+        }
         super::fit(&mut self.p_over_rho2, fluid.len());
         let (p, rho) = (&fluid.pressure, &fluid.density);
         self.p_over_rho2
@@ -122,13 +131,8 @@ impl PressureSolver for Wcsph {
         ctx: &StepContext,
     ) -> Result<SolveReport, SolverError> {
         let dt = ctx.dt / self.params.gradient_normalization;
-        let (k, clamp) = (&self.p_over_rho2, self.params.clamp);
-        ghost_body_pressure(
-            fluid,
-            ctx,
-            |s| if clamp { k[s] } else { Real::INFINITY },
-            &mut self.ghost_body,
-        );
+        let k = &self.p_over_rho2;
+        ghost_body_pressure(fluid, ctx, |s| k[s], &mut self.ghost_body);
         let body = &self.ghost_body;
         let (mass, rest, volume) = (&fluid.mass, &fluid.rest_density, &ctx.boundary.volume);
         fluid
