@@ -1,4 +1,11 @@
-//! Akinci boundary particles: samplers, volumes, normals and position correction.
+//! Solid boundaries: mirror walls for box containers, and Akinci boundary particles for
+//! obstacles (samplers, volumes, normals and position correction).
+//!
+//! A container's faces are mirrors ([`MirrorWalls`]): every step, each fluid particle within a
+//! support radius of a face gets its image across the face (and across two or three faces at
+//! edges and corners), which the solvers treat as neighbours carrying their source's state
+//! ([`Ghosts`]). Any box size works, and fluid slides along a face without lattice friction.
+//! Obstacles are sampled with boundary particles, as below.
 //!
 //! Walls, floors and obstacles are sampled with one or more layers of static particles
 //! ([`box_container`], [`plane_patch`], [`sphere`], [`cylinder`], [`sample_mesh`] for closed

@@ -404,11 +404,17 @@ fn bench_json_reports_timings() {
         "ms_per_step_mean",
         "ms_per_step_median",
         "particle_steps_per_second",
-        "mean_pressure_iterations",
     ] {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {v}");
     }
-    // The divergence solve stops before iterating when the rate is within tolerance.
+    // The solves stop before iterating when the error is within tolerance, as in the first
+    // steps of a column at rest on its lattice.
+    assert!(
+        v["mean_pressure_iterations"]
+            .as_f64()
+            .is_some_and(|x| x >= 0.0),
+        "{v}"
+    );
     assert!(
         v["mean_divergence_iterations"]
             .as_f64()

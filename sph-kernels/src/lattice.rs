@@ -145,24 +145,61 @@ impl LatticeSums {
         spacing: Vector,
         basis: &[Vector],
     ) -> Real {
-        let h = kernel.support_radius();
         let volume = spacing.x * spacing.y * spacing.z / basis.len() as Real;
-        let reach = |s: Real| (h / s).ceil() as i32 + 1;
-        let (rx, ry, rz) = (reach(spacing.x), reach(spacing.y), reach(spacing.z));
-        let origin = basis.first().copied().unwrap_or(Vector::ZERO);
         let mut sum = 0.0;
-        for i in -rx..=rx {
-            for j in -ry..=ry {
-                for k in -rz..=rz {
-                    for b in basis {
-                        let x =
-                            (Vector::new(i as Real, j as Real, k as Real) + *b - origin) * spacing;
-                        sum += kernel.value(x.length());
-                    }
+        lattice_offsets(kernel.support_radius(), spacing, basis, |x| {
+            sum += kernel.value(x.length())
+        });
+        volume * sum
+    }
+
+    /// The per-axis normalisation `c` of the direction-weighted Morris operator on a lattice of
+    /// cells `spacing` with `basis` particles per cell (see [`Self::shepard_sum_with_basis`]),
+    /// with the volumes calibrated to the rest density. Each pair coefficient is multiplied by
+    /// `(c_x x_ij^2 + c_y y_ij^2 + c_z z_ij^2) / |x_ij|^2`, and `c` solves
+    ///
+    /// `sum_b Q_ab c_b = 1`,   `Q_ab = sum_j V (-x_j . grad W_j) x_ja^2 (x_jb^2 / |x_j|^2) /
+    /// (|x_j|^2 + eta^2)`,
+    ///
+    /// which makes the operator exact for every quadratic field on that lattice: the second
+    /// difference along each axis gets weight one. On a cubic lattice `c` has three equal
+    /// components, `laplacian_normalization` of [`Self::new`] for the simple cubic one; on a
+    /// block whose spacing was stretched per axis to fill a box it corrects the anisotropy.
+    pub fn laplacian_normalization_axes<K: Kernel>(
+        kernel: &K,
+        spacing: Vector,
+        basis: &[Vector],
+        eta_factor: Real,
+    ) -> Vector {
+        let h = kernel.support_radius();
+        let shepard = Self::shepard_sum_with_basis(kernel, spacing, basis);
+        let volume = spacing.x * spacing.y * spacing.z / basis.len().max(1) as Real / shepard;
+        let smoothing = 0.5 * h;
+        let eta2 = eta_factor * smoothing * smoothing;
+        let mut q = [[0.0 as Real; 3]; 3];
+        lattice_offsets(h, spacing, basis, |x| {
+            let r2 = x.length_squared();
+            if r2 == 0.0 || r2 >= h * h {
+                return;
+            }
+            let weight = volume * (-x.dot(kernel.gradient(x))) / (r2 + eta2);
+            let sq = x * x;
+            for (a, row) in q.iter_mut().enumerate() {
+                for (c, entry) in row.iter_mut().enumerate() {
+                    *entry += weight * sq[a] * sq[c] / r2;
                 }
             }
+        });
+        let matrix = crate::math::Matrix::from_cols(
+            Vector::new(q[0][0], q[1][0], q[2][0]),
+            Vector::new(q[0][1], q[1][1], q[2][1]),
+            Vector::new(q[0][2], q[1][2], q[2][2]),
+        );
+        if matrix.determinant().abs() > 0.0 {
+            matrix.inverse() * Vector::ONE
+        } else {
+            Vector::ZERO
         }
-        volume * sum
     }
 
     /// `laplacian_eigenvalue / laplacian_diagonal`: how much the largest eigenvalue of the
@@ -174,6 +211,24 @@ impl LatticeSums {
             self.laplacian_eigenvalue / self.laplacian_diagonal
         } else {
             1.0
+        }
+    }
+}
+
+/// Calls `f` with the offset from the first basis point to every particle of a lattice of
+/// cells `spacing` with `basis` particles per cell, within one cell beyond `reach` (the first
+/// basis point itself included).
+fn lattice_offsets(reach: Real, spacing: Vector, basis: &[Vector], mut f: impl FnMut(Vector)) {
+    let cells = |s: Real| (reach / s).ceil() as i32 + 1;
+    let (rx, ry, rz) = (cells(spacing.x), cells(spacing.y), cells(spacing.z));
+    let origin = basis.first().copied().unwrap_or(Vector::ZERO);
+    for i in -rx..=rx {
+        for j in -ry..=ry {
+            for k in -rz..=rz {
+                for b in basis {
+                    f((Vector::new(i as Real, j as Real, k as Real) + *b - origin) * spacing);
+                }
+            }
         }
     }
 }
@@ -206,6 +261,34 @@ mod tests {
             "{}",
             s.pressure_eigenvalue
         );
+    }
+
+    #[test]
+    fn per_axis_normalisation_reduces_to_the_scalar_one_on_the_cubic_lattice() {
+        for kernel in [CubicSpline::new(2.0), CubicSpline::new(2.6)] {
+            let s = LatticeSums::new(&kernel, 1.0, 0.01);
+            let c = LatticeSums::laplacian_normalization_axes(
+                &kernel,
+                Vector::ONE,
+                &[Vector::ZERO],
+                0.01,
+            );
+            for a in 0..3 {
+                assert!(
+                    (c[a] - s.laplacian_normalization).abs() < 1e-12,
+                    "{c} {s:?}"
+                );
+            }
+        }
+        // A stretched lattice: the axis with the wider spacing gets the larger weight.
+        let kernel = WendlandC2::new(2.0);
+        let c = LatticeSums::laplacian_normalization_axes(
+            &kernel,
+            Vector::new(1.05, 1.0, 1.0),
+            &[Vector::ZERO],
+            0.01,
+        );
+        assert!((c.y - c.z).abs() < 1e-12 && (c.x - c.y).abs() > 1e-3, "{c}");
     }
 
     #[test]

@@ -198,7 +198,8 @@ pub enum Packing {
 /// Faces of a box, by name: `x_min`, `x_max`, `y_min`, `y_max`, `z_min`, `z_max`.
 pub const FACE_NAMES: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
 
-/// A boundary object, sampled with boundary particles of spacing `2r`.
+/// A boundary object: a container (mirror walls) or an obstacle sampled with boundary particles
+/// of spacing `2r`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", tag = "type", deny_unknown_fields)]
 pub enum Boundary {

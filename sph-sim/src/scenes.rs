@@ -1,5 +1,6 @@
 //! Built-in scenes, runnable by name from the command line (`sph run NAME`).
 
+use sph_kernels::KernelChoice;
 use sph_kernels::math::Real;
 
 use crate::SceneBuilder;
@@ -85,9 +86,14 @@ pub fn hydrostatic(r: Real, depth: Real) -> Scene {
 /// Column width `a` of the Martin & Moyce (1952) experiment (2.25 in).
 pub const MARTIN_MOYCE_A: Real = 0.05715;
 
+/// Length of the Martin & Moyce tank in units of `a`. The measurements reach `Z/a = 14`; the
+/// tank is long enough that a front running up to 10% ahead of them is still a free surge,
+/// clear of the end wall, at the last measured time.
+pub const MARTIN_MOYCE_TANK_LENGTH: Real = 18.0;
+
 /// Martin & Moyce (1952) column collapse, quasi-2D: a column of width `a` and height `2a`,
-/// `per_a` particles across `a`, a periodic slab `layers` particles thick in z, in a tank 15a
-/// long and 3a high, water (`nu = 1e-6 m^2/s`) with no-slip walls. Runs to
+/// `per_a` particles across `a`, a periodic slab `layers` particles thick in z, in a tank
+/// [`MARTIN_MOYCE_TANK_LENGTH`] `a` long and 3a high, water (`nu = 1e-6 m^2/s`) with no-slip walls. Runs to
 /// `T = t sqrt(2g/a) = 9.5`.
 pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
     let a = MARTIN_MOYCE_A;
@@ -107,7 +113,7 @@ pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
         .fluid_box("water", [0.0, 0.0, 0.0], [a, 2.0 * a, thickness])
         .boundary(Boundary::Container {
             min: [0.0, 0.0, 0.0],
-            max: [15.0 * a, 3.0 * a, thickness],
+            max: [MARTIN_MOYCE_TANK_LENGTH * a, 3.0 * a, thickness],
             open: Vec::new(),
             moving: Vec::new(),
         })
@@ -117,13 +123,20 @@ pub fn martin_moyce(per_a: usize, layers: usize) -> Scene {
 }
 
 fn bench_dam_break() -> Scene {
-    // The benchmark runs both DFSPH solvers, as the reference timings do.
+    // The benchmark runs the configuration of the reference timings (SPlisHSPlasH: cubic
+    // spline, both DFSPH solvers, 0.05% density and 0.1% divergence error), not the defaults
+    // (Wendland C2, 0.01%), so that the two can be compared side by side.
     let mut pressure = PressureConfig::dfsph();
     if let PressureConfig::Dfsph {
-        divergence_solve, ..
+        divergence_solve,
+        density_tolerance,
+        divergence_tolerance,
+        ..
     } = &mut pressure
     {
         *divergence_solve = true;
+        *density_tolerance = 0.0005;
+        *divergence_tolerance = 0.001;
     }
     SceneBuilder::new("bench-dam-break")
         .description(
@@ -139,6 +152,7 @@ fn bench_dam_break() -> Scene {
         })
         .fluid_box("water", [0.0, 0.0, 0.0], [0.8, 0.8, 0.8])
         .container([0.0, 0.0, 0.0], [2.0, 1.2, 0.8])
+        .kernel(KernelChoice::CubicSpline, 2.0)
         .pressure(pressure)
         .time_step(TimeStepConfig::Fixed { dt: 0.002 })
         .end_time(0.41)

@@ -690,6 +690,9 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     // Fluid.
     let mut fluid = FluidParticles::default();
     let mut v0_max: Real = 0.0;
+    // The lattice of the largest block (cell spacing, basis, particle count): the viscosity
+    // operator is normalised on it.
+    let mut lattice: (Vector, &'static [Vector], usize) = (Vector::splat(dx), &[Vector::ZERO], 0);
     for (i, block) in scene.fluids.iter().enumerate() {
         let path = format!("fluids[{i}]");
         let material_index = scene
@@ -732,6 +735,9 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         // summed with the kernel is not exactly `1 / cell` (0.99997 for the cubic spline at
         // `h = 2 dx`, 0.997 at 2.6 dx, 1.0095 for Wendland C2 at 2.6 dx), and a fluid that
         // starts compressed or expanded springs or sags at the first step.
+        if points.len() > lattice.2 {
+            lattice = (spacing, basis, points.len());
+        }
         let shepard = scene.kernel.visit(h, Shepard { spacing, basis });
         let mass =
             material.density * spacing.x * spacing.y * spacing.z / basis.len() as Real / shepard;
@@ -878,15 +884,24 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     if scene.materials.iter().any(|m| m.viscosity > 0.0) {
         struct Normalised {
             wall: WallFriction,
-            spacing: Real,
+            spacing: Vector,
+            basis: &'static [Vector],
         }
         impl KernelVisitor for Normalised {
             type Output = ExplicitViscosity;
             fn visit<K: Kernel>(self, kernel: K) -> ExplicitViscosity {
-                ExplicitViscosity::for_kernel(self.wall, &kernel, self.spacing)
+                ExplicitViscosity::for_lattice(self.wall, &kernel, self.spacing, self.basis)
             }
         }
-        let mut s = scene.kernel.visit(h, Normalised { wall, spacing: dx });
+        let (spacing, basis, _) = lattice;
+        let mut s = scene.kernel.visit(
+            h,
+            Normalised {
+                wall,
+                spacing,
+                basis,
+            },
+        );
         s.mean = match scene.viscosity.mean {
             ViscosityMean::Arithmetic => PairMean::Arithmetic,
             ViscosityMean::Harmonic => PairMean::Harmonic,

@@ -35,7 +35,14 @@ enum Flow {
 /// spacings in x and z.
 fn channel(flow: Flow, n: usize, width: Real, wcsph: bool) -> Scene {
     let dx = width / n as Real;
-    let (lx, lz) = (6.0 * dx, 4.0 * dx);
+    channel_at(flow, [0.0; 3], [6.3 * dx, width, 4.2 * dx], dx, wcsph)
+}
+
+/// A channel over the box `origin + [0, size]`, periodic in x and z, walled in y, sampled at
+/// spacing `dx` (which need not divide the sizes).
+fn channel_at(flow: Flow, origin: [Real; 3], size: [Real; 3], dx: Real, wcsph: bool) -> Scene {
+    let [lx, width, lz] = size;
+    let max = [origin[0] + lx, origin[1] + width, origin[2] + lz];
     let moving = if flow == Flow::Couette {
         vec![MovingFace {
             face: "y_max".into(),
@@ -51,16 +58,16 @@ fn channel(flow: Flow, n: usize, width: Real, wcsph: bool) -> Scene {
         } else {
             [F, 0.0, 0.0]
         })
-        .periodic([0.0; 3], [lx, width, lz], [true, false, true])
+        .periodic(origin, max, [true, false, true])
         .material(Material {
             name: "water".into(),
             density: 1000.0,
             viscosity: NU,
         })
-        .fluid_box("water", [0.0; 3], [lx, width, lz])
+        .fluid_box("water", origin, max)
         .boundary(Boundary::Container {
-            min: [0.0; 3],
-            max: [lx, width, lz],
+            min: origin,
+            max,
             open: Vec::new(),
             moving,
         })
@@ -94,6 +101,17 @@ fn exact(flow: Flow, y: Real, t: Real, width: Real) -> Real {
 /// Runs the channel to each time of `times` (in `L^2 / nu`) and returns the relative L2 error
 /// of `u_x` over all particles there, and the largest transverse speed seen.
 fn profile_errors(scene: &Scene, flow: Flow, width: Real, times: &[Real]) -> (Vec<Real>, Real) {
+    profile_errors_at(scene, flow, 0.0, width, times)
+}
+
+/// As `profile_errors`, for a channel whose lower wall is at `y = bottom`.
+fn profile_errors_at(
+    scene: &Scene,
+    flow: Flow,
+    bottom: Real,
+    width: Real,
+    times: &[Real],
+) -> (Vec<Real>, Real) {
     let mut sim = Simulation::new(scene).expect("valid scene");
     let scale = width * width / NU;
     let mut errors = Vec::new();
@@ -103,7 +121,7 @@ fn profile_errors(scene: &Scene, flow: Flow, width: Real, times: &[Real]) -> (Ve
         let f = sim.fluid();
         let (mut num, mut den) = (0.0, 0.0);
         for i in 0..f.len() {
-            let u = exact(flow, f.position[i].y, sim.time(), width);
+            let u = exact(flow, f.position[i].y - bottom, sim.time(), width);
             num += (f.velocity[i].x - u).powi(2);
             den += u * u;
             transverse = transverse.max(f.velocity[i].y.abs().max(f.velocity[i].z.abs()));
@@ -189,4 +207,36 @@ fn slip_channel_dfsph() {
 #[test]
 fn slip_channel_wcsph() {
     slip(true);
+}
+
+/// A channel that fits no lattice: width 0.97 mm at 20.3 spacings, periodic lengths of 6.3 and
+/// 4.2 spacings, the box at an odd offset. The fluid fills it with whole layers (the spacing
+/// adjusts by up to half a spacing per axis) and the Poiseuille start-up keeps the tolerances.
+#[test]
+fn poiseuille_off_lattice() {
+    let width = 0.97e-3;
+    let dx = width / 20.3;
+    let origin = [0.31e-3, -0.57e-3, 0.11e-3];
+    for wcsph in [false, true] {
+        let scene = channel_at(
+            Flow::Poiseuille,
+            origin,
+            [6.3 * dx, width, 4.2 * dx],
+            dx,
+            wcsph,
+        );
+        let (errors, _) = profile_errors_at(&scene, Flow::Poiseuille, origin[1], width, &TIMES);
+        let solver = if wcsph { "WCSPH" } else { "DFSPH" };
+        println!(
+            "Poiseuille {solver} off the lattice: relative L2 at t = {TIMES:?} L^2/nu: {errors:.5?}"
+        );
+        for (k, &e) in errors.iter().enumerate() {
+            let tolerance = if k == TIMES.len() - 1 { 0.01 } else { 0.03 };
+            assert!(
+                e <= tolerance,
+                "{solver} t = {} L^2/nu: error {e}",
+                TIMES[k]
+            );
+        }
+    }
 }

@@ -197,7 +197,12 @@ fn assert_dfsph_tolerances(o: &Outcome) {
         "mean density error {}",
         o.interior_density_error
     );
-    assert!(o.pressure_l2 <= 0.03, "pressure L2 {}", o.pressure_l2);
+    assert_pressure_floor_containment(o, 0.03);
+}
+
+/// Pressure relative L2 within `l2`, floor force within 2% of the weight, no escape.
+fn assert_pressure_floor_containment(o: &Outcome, l2: Real) {
+    assert!(o.pressure_l2 <= l2, "pressure L2 {}", o.pressure_l2);
     assert!(
         (o.floor_force_ratio - 1.0).abs() <= 0.02,
         "floor force / weight {}",
@@ -261,13 +266,7 @@ fn assert_wcsph_tolerances(o: &Outcome, c: Real) {
         "compression {} vs g H / c^2 estimate {expected}",
         o.interior_density_error
     );
-    assert!(o.pressure_l2 <= 0.10, "pressure L2 {}", o.pressure_l2);
-    assert!(
-        (o.floor_force_ratio - 1.0).abs() <= 0.02,
-        "floor force / weight {}",
-        o.floor_force_ratio
-    );
-    assert_eq!(o.escaped, 0);
+    assert_pressure_floor_containment(o, 0.10);
 }
 
 #[test]
@@ -294,11 +293,5 @@ fn wcsph_full_closed_box() {
     let c = 10.0 * (2.0 * G * FULL_HEIGHT).sqrt();
     let o = run(full_box(), PressureConfig::wcsph(c), 3.0, FULL_HEIGHT);
     report("WCSPH full box", &o);
-    assert!(o.pressure_l2 <= 0.10, "pressure L2 {}", o.pressure_l2);
-    assert!(
-        (o.floor_force_ratio - 1.0).abs() <= 0.02,
-        "floor force / weight {}",
-        o.floor_force_ratio
-    );
-    assert_eq!(o.escaped, 0);
+    assert_pressure_floor_containment(&o, 0.10);
 }

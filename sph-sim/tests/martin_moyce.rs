@@ -1,9 +1,10 @@
 //! VALIDATION.md section 2: the collapse of a water column against Martin & Moyce (1952).
 //!
 //! Quasi-2D (a slab periodic in z) column of width `a = 2.25 in` and height `2a`, water's own
-//! viscosity, no-slip walls. The surge front `Z` is the largest x of the fluid particles with at
-//! least three fluid neighbours (spray ignored), measured from the back wall; `Z/a` is compared
-//! with the digitised data (`data/martin_moyce_1952_n2_2.csv`) against `T = t sqrt(2 g / a)`.
+//! viscosity, no-slip walls. The surge front `Z` is the end of the contiguous fluid, measured
+//! from the back wall: the largest x of the fluid particles that have a fluid neighbour, before
+//! the first gap in x of more than two particle spacings (spray and blobs ahead of the surge
+//! ignored). `Z/a` is compared with the digitised data (`data/martin_moyce_1952_n2_2.csv`) against `T = t sqrt(2 g / a)`.
 //!
 //! What is validated: the speed of the front once the surge runs, `dZ/dT` fitted over the
 //! measured points with `T >= 1.5`, within 10% of the measured one, and the shallow-water
@@ -13,7 +14,7 @@
 //! `t = 0` everywhere, while the experiment's column was released by removing a partition,
 //! which takes time; the shift is of that order (ARCHITECTURE.md has the figures).
 
-use sph_sim::scenes::{MARTIN_MOYCE_A, martin_moyce};
+use sph_sim::scenes::{MARTIN_MOYCE_A, MARTIN_MOYCE_TANK_LENGTH, martin_moyce};
 use sph_sim::{Real, Simulation};
 
 const G: Real = 9.81;
@@ -40,15 +41,24 @@ fn front_history(per_a: usize, t_max: Real) -> Vec<(Real, Real)> {
     let a = MARTIN_MOYCE_A;
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let scale = (2.0 * G / a).sqrt();
+    let spacing = 2.0 * scene.particle_radius;
     let mut history = vec![(0.0, 1.0)];
     while sim.time() * scale < t_max {
         sim.step().expect("stable");
         let w = sim.world();
         let f = &w.fluid;
-        let front = (0..f.len())
-            .filter(|&i| w.neighborhood.fluid.count(i) >= 3)
+        let mut xs: Vec<Real> = (0..f.len())
+            .filter(|&i| w.neighborhood.fluid.count(i) >= 1)
             .map(|i| f.position[i].x)
-            .fold(Real::NEG_INFINITY, Real::max);
+            .collect();
+        xs.sort_by(Real::total_cmp);
+        // The end of the contiguous fluid: blobs ahead of a gap are spray, whatever their
+        // neighbour count.
+        let gap = 2.0 * spacing;
+        let front = xs
+            .windows(2)
+            .find(|p| p[1] - p[0] > gap)
+            .map_or(xs[xs.len() - 1], |p| p[0]);
         // Particles sit half a spacing inside the fluid's edge.
         let z = front + scene.particle_radius;
         history.push((sim.time() * scale, z / a));
@@ -132,6 +142,14 @@ fn validate(per_a: usize) {
     assert!(
         (simulated / measured - 1.0).abs() <= 0.10,
         "front speed {simulated} against {measured}"
+    );
+    // The surge must still be free at the end: a front within a kernel support of the end
+    // wall is no longer a dam-break front, and the bound below would not apply to it.
+    let clearance = MARTIN_MOYCE_TANK_LENGTH - history.last().expect("history").1;
+    let support_over_a = 2.0 / per_a as Real;
+    assert!(
+        clearance > 2.0 * support_over_a,
+        "the front reached the end wall (clearance {clearance} a)"
     );
     // The Ritter bound, over intervals of 0.2 in T.
     let mut t = 0.4;

@@ -74,66 +74,82 @@ fn noise(seed: u64) -> impl FnMut() -> Real {
 }
 
 /// The explicit solver on the shear flow `u_x = y^2` (`lap u = (2, 0, 0)`, divergence-free)
-/// in a free block of fluid, support `ratio * 2r`: the largest relative error of `a / nu` over
-/// the particles farther than twice the support from the block's faces (whose neighbours all
-/// have full neighbourhoods, hence the rest density).
-fn quadratic_shear_error(ratio: Real) -> Real {
-    const BLOCK: Real = 0.3;
+/// in a free block of fluid sampled at spacing `2 r`, support `ratio * 2r`, the block's edges
+/// `stretch` spacings longer than whole multiples (the sampler then stretches the spacing per
+/// axis to fill it): the largest relative error of `a / nu` over the particles farther than
+/// twice the support from the block's faces (whose neighbours all have full neighbourhoods,
+/// hence the rest density). `normalised` selects the operator the scene builds (normalised on
+/// the block's lattice) or Morris's original one.
+fn quadratic_shear_error(ratio: Real, r: Real, stretch: [Real; 3], normalised: bool) -> Real {
+    let dx = 2.0 * r;
+    let cells = (8.0 * ratio).ceil() + 6.0;
+    let block = stretch.map(|s| (cells + s) * dx);
+    let nu = 1.0e-3;
     let mut scene = Scene::builder("free-block")
-        .particle_radius(R)
+        .particle_radius(r)
         .gravity([0.0, 0.0, 0.0])
         .material(Material {
-            viscosity: 0.0,
+            viscosity: nu,
             ..Material::water()
         })
-        .fluid_box("water", [0.0, 0.0, 0.0], [BLOCK, BLOCK, BLOCK])
+        .fluid_box("water", [0.0, 0.0, 0.0], block)
         .end_time(1.0)
         .build()
         .expect("valid scene");
     scene.support_ratio = ratio;
     let h = scene.support_radius();
     let mut sim = prepared(&scene);
-    let nu = 1.0e-3;
     set_velocity(&mut sim, |x| Vector::new(x.y * x.y, 0.0, 0.0));
-    sim.world_mut()
-        .fluid
-        .viscosity
-        .iter_mut()
-        .for_each(|v| *v = nu);
-    let a = viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip));
+    let mut solvers = std::mem::take(&mut sim.world_mut().viscosity);
+    let a = if normalised {
+        viscous_acceleration(&mut sim, solvers[0].as_mut())
+    } else {
+        viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip))
+    };
+    sim.world_mut().viscosity = std::mem::take(&mut solvers);
     let f = sim.fluid();
     let exact = Vector::new(2.0 * nu, 0.0, 0.0);
     let mut worst: Real = 0.0;
     let mut checked = 0;
     for i in 0..f.len() {
         let p = f.position[i];
-        if p.min_element() > 2.0 * h && p.max_element() < BLOCK - 2.0 * h {
+        if (0..3).all(|k| p[k] > 2.0 * h && p[k] < block[k] - 2.0 * h) {
             worst = worst.max((a[i] - exact).length() / exact.length());
             checked += 1;
         }
     }
     assert!(checked > 100, "interior particles: {checked}");
-    println!("support {ratio} x 2r: Laplacian of u_x = y^2, largest relative error {worst:.4}");
     worst
 }
 
-/// Consistency of the Laplacian form of MODEL.md section 3 on a quadratic shear flow: with a
-/// support of four particle spacings the explicit solver is exact to 2% in the interior of a
-/// lattice block.
-///
-/// At the default support of two spacings (`h = 4r`) the same form falls 29% short in shear
-/// (printed here; ARCHITECTURE.md, "Known limitations"): its 2(d+2) normalisation is a
-/// continuum identity, and on a lattice that coarse the six axis neighbours, which carry no
-/// shear, weigh too much.
+/// The normalised Morris operator of MODEL.md section 3.4 is exact for quadratic fields on the
+/// particle lattice, whatever the support and the scale, and on blocks whose spacing the
+/// sampler stretched per axis: here `u_x = y^2` at supports of 2, 2.3 and 3 spacings, particle
+/// radii from 0.37 mm to 0.37 m, and edges 0.3 to 0.45 spacings longer than whole multiples.
+/// Morris's original operator (no normalisation) is printed beside it: 5.7% off at the default
+/// support of two spacings.
 #[test]
-fn explicit_viscosity_is_consistent_on_a_quadratic_shear_flow() {
-    let error = quadratic_shear_error(4.0);
-    assert!(error <= 0.02, "largest relative error {error}");
-    let coarse = quadratic_shear_error(2.0);
-    assert!(
-        coarse > error,
-        "the coarse support should be the less accurate"
-    );
+fn explicit_viscosity_is_exact_on_a_quadratic_shear_flow() {
+    for (ratio, r, stretch) in [
+        (2.0, 0.005, [0.0; 3]),
+        (2.0, 3.7e-4, [0.0; 3]),
+        (2.0, 0.37, [0.0; 3]),
+        (2.3, 0.0061, [0.0; 3]),
+        (3.0, 0.005, [0.0; 3]),
+        (2.0, 0.005, [0.3, 0.45, 0.0]),
+        (2.0, 0.0013, [0.0, 0.4, 0.35]),
+    ] {
+        let error = quadratic_shear_error(ratio, r, stretch, true);
+        let original = quadratic_shear_error(ratio, r, stretch, false);
+        println!(
+            "support {ratio} dx, r = {r} m, stretch {stretch:?}: Laplacian of u_x = y^2, \
+             largest relative error {error:.2e} (Morris without normalisation: {original:.4})"
+        );
+        assert!(
+            error <= 1e-9,
+            "support {ratio}, r = {r}, stretch {stretch:?}: relative error {error}"
+        );
+    }
 }
 
 /// Pairwise antisymmetric forces: the total viscous force on a random velocity field vanishes to

@@ -93,7 +93,10 @@ impl PairMean {
 /// `v_b`, the fluid particle's viscosity; no-slip only). `eta^2 = eta_factor (h/2)^2`.
 ///
 /// `C` (`normalization`) makes the operator exact for quadratic velocity fields on the particle
-/// lattice: without it the operator is 1.27% too strong with the cubic spline at `h = 2 dx`
+/// lattice. It has one component per axis: each pair coefficient is multiplied by
+/// `(C_x x_ij^2 + C_y y_ij^2 + C_z z_ij^2) / |x_ij|^2`, which is `C` itself when the components
+/// are equal (a cubic lattice) and corrects the anisotropy of a block whose spacing was
+/// stretched per axis to fill its box (`sph_kernels::LatticeSums::laplacian_normalization_axes`); without it the operator is 1.27% too strong with the cubic spline at `h = 2 dx`
 /// (see `sph_kernels::LatticeSums`), which would fail a 1% Poiseuille profile at any
 /// resolution. The pair terms are symmetric, so linear momentum is conserved exactly; the pair
 /// force is along `v_ij`, not `x_ij`, so angular momentum is conserved only as far as the
@@ -116,8 +119,8 @@ pub struct ExplicitViscosity {
     pub mean: PairMean,
     /// `eta^2 = eta_factor (h/2)^2` regularises the denominator (0.01).
     pub eta_factor: Real,
-    /// The normalisation `C` (1 = Morris's operator as published).
-    pub normalization: Real,
+    /// The normalisation `C` per axis (all 1 = Morris's operator as published).
+    pub normalization: Vector,
     /// `lambda_max / max_i D_i` assumed by the time-step bound (2 = Gershgorin's bound).
     pub eigenvalue_ratio: Real,
     /// Fraction of the stability limit `2 / lambda_max` the time step may use.
@@ -134,7 +137,7 @@ impl ExplicitViscosity {
             wall,
             mean: PairMean::Arithmetic,
             eta_factor: 0.01,
-            normalization: 1.0,
+            normalization: Vector::ONE,
             eigenvalue_ratio: 2.0,
             cfl: 0.8,
             largest_diagonal: 0.0,
@@ -150,8 +153,29 @@ impl ExplicitViscosity {
     ) -> Self {
         let mut s = Self::new(wall);
         let sums = sph_kernels::LatticeSums::new(kernel, spacing, s.eta_factor);
-        s.normalization = sums.laplacian_normalization;
+        s.normalization = Vector::splat(sums.laplacian_normalization);
         s.eigenvalue_ratio = sums.laplacian_eigenvalue_ratio();
+        s
+    }
+
+    /// The operator normalised for `kernel` on the lattice the fluid was sampled on: cells of
+    /// `spacing` (per axis) with `basis` particles each (see
+    /// `sph_kernels::LatticeSums::shepard_sum_with_basis`). The time-step ratio is the simple
+    /// cubic lattice's at the mean spacing.
+    pub fn for_lattice<K: sph_kernels::Kernel>(
+        wall: WallFriction,
+        kernel: &K,
+        spacing: Vector,
+        basis: &[Vector],
+    ) -> Self {
+        let cell = (spacing.x * spacing.y * spacing.z / basis.len().max(1) as Real).cbrt();
+        let mut s = Self::for_kernel(wall, kernel, cell);
+        s.normalization = sph_kernels::LatticeSums::laplacian_normalization_axes(
+            kernel,
+            spacing,
+            basis,
+            s.eta_factor,
+        );
         s
     }
 
@@ -183,6 +207,15 @@ impl ViscositySolver for ExplicitViscosity {
         let mean = self.mean;
         let per = nb.periodicity;
         let c = 2.0 * self.normalization;
+        let isotropic = c.x == c.y && c.y == c.z;
+        // The direction weight of a pair (`2 C` on a cubic lattice).
+        let weight = move |x: Vector, r2: Real| {
+            if isotropic || r2 == 0.0 {
+                c.x
+            } else {
+                (c * x * x).element_sum() / r2
+            }
+        };
         let (x, v, m, rho) = (
             &fluid.position,
             &fluid.velocity,
@@ -208,17 +241,23 @@ impl ViscositySolver for ExplicitViscosity {
                     let mut diagonal = 0.0;
                     ctx.for_fluid(i, |j, _, g| {
                         let xij = per.separation(xi, x[j]);
-                        let kij =
-                            mean.of(nui, nu[j]) * (2.0 * m[j] / (rhoi + rho[j])) * (-xij.dot(g))
-                                / (xij.length_squared() + eta2);
+                        let r2 = xij.length_squared();
+                        let kij = weight(xij, r2)
+                            * mean.of(nui, nu[j])
+                            * (2.0 * m[j] / (rhoi + rho[j]))
+                            * (-xij.dot(g))
+                            / (r2 + eta2);
                         sum += kij * (v[j] - vi);
                         diagonal += kij;
                     });
                     ctx.for_ghost(i, |gh, s, _, g| {
                         let xig = per.separation(xi, ghosts.position[gh]);
-                        let kig =
-                            mean.of(nui, nu[s]) * (2.0 * m[s] / (rhoi + rho[s])) * (-xig.dot(g))
-                                / (xig.length_squared() + eta2);
+                        let r2 = xig.length_squared();
+                        let kig = weight(xig, r2)
+                            * mean.of(nui, nu[s])
+                            * (2.0 * m[s] / (rhoi + rho[s]))
+                            * (-xig.dot(g))
+                            / (r2 + eta2);
                         let image = if no_slip {
                             ghosts.no_slip_image(gh, v[s])
                         } else {
@@ -231,13 +270,14 @@ impl ViscositySolver for ExplicitViscosity {
                     if no_slip {
                         ctx.for_boundary(i, |b, _, g| {
                             let xib = per.separation(xi, xb[b]);
-                            let kib = nui * vol[b] * (-xib.dot(g)) / (xib.length_squared() + eta2);
+                            let r2 = xib.length_squared();
+                            let kib = weight(xib, r2) * nui * vol[b] * (-xib.dot(g)) / (r2 + eta2);
                             sum += kib * (vb[b] - vi);
                             diagonal += kib;
                         });
                     }
-                    *a += c * sum;
-                    largest = largest.max(c * diagonal);
+                    *a += sum;
+                    largest = largest.max(diagonal);
                 }
                 largest
             })
