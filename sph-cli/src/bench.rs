@@ -30,6 +30,33 @@ pub struct BenchArgs {
     /// Print the results as one JSON object on stdout instead of the report.
     #[arg(long)]
     pub json: bool,
+
+    /// The fluid of the scene: inviscid (the reference configuration), a Newtonian one of
+    /// 0.01 m^2/s, or a shear-thinning Cross fluid between 0.001 and 0.01 m^2/s (the cost of
+    /// the strain-rate and rheology stages is the difference between the last two).
+    #[arg(long, value_enum, default_value_t = BenchFluid::Inviscid)]
+    pub fluid: BenchFluid,
+}
+
+/// Fluids `sph bench` can run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchFluid {
+    /// No viscosity (the reference configuration of the SPlisHSPlasH comparison).
+    Inviscid,
+    /// Constant viscosity 0.01 m^2/s.
+    Newtonian,
+    /// Cross fluid: 0.01 m^2/s at rest, 0.001 under shear, K = 1 s, n = 1.
+    Cross,
+}
+
+impl BenchFluid {
+    fn name(self) -> &'static str {
+        match self {
+            BenchFluid::Inviscid => "inviscid",
+            BenchFluid::Newtonian => "newtonian",
+            BenchFluid::Cross => "cross",
+        }
+    }
 }
 
 /// Peak resident memory of this process (`VmHWM` of `/proc/self/status`) in MiB, where the
@@ -64,7 +91,24 @@ fn median(values: &mut [f64]) -> f64 {
 
 /// Runs `sph bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    let scene = load::builtin(SCENE)?;
+    let mut scene = load::builtin(SCENE)?;
+    let water = &mut scene.materials[0];
+    match args.fluid {
+        BenchFluid::Inviscid => {}
+        BenchFluid::Newtonian => water.viscosity = 0.01,
+        BenchFluid::Cross => {
+            water.viscosity = 0.0;
+            water.rheology = Some(sph_sim::sph_rheology::RheologyConfig::Cross(
+                sph_sim::sph_rheology::CrossConfig {
+                    units: sph_sim::sph_rheology::Units::Kinematic,
+                    viscosity_zero: 0.01,
+                    viscosity_infinity: 0.001,
+                    k: 1.0,
+                    n: 1.0,
+                },
+            ));
+        }
+    }
     let setup = Instant::now();
     let mut sim = Simulation::with_origin(&scene, &format!("built-in scene {SCENE}"))?;
     let setup_seconds = setup.elapsed().as_secs_f64();
@@ -73,8 +117,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let threads = rayon::current_num_threads();
     if !args.json {
         println!(
-            "Benchmark {SCENE}: {} fluid and {} boundary particles, {} threads, {} warm-up and \
-             {} timed steps",
+            "Benchmark {SCENE} ({} fluid): {} fluid and {} boundary particles, {} threads, {} \
+             warm-up and {} timed steps",
+            args.fluid.name(),
             format::count(fluid),
             format::count(boundary),
             threads,
@@ -138,6 +183,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             .collect();
         let value = serde_json::json!({
             "scene": SCENE,
+            "fluid": args.fluid.name(),
             "fluid_particles": fluid,
             "boundary_particles": boundary,
             "threads": threads,

@@ -324,13 +324,13 @@ fn huge_fixed_time_step_is_unstable_at_the_first_step() {
 }
 
 #[test]
-fn scenes_lists_the_four_builtins() {
+fn scenes_lists_every_builtin() {
     let dir = scratch("scenes");
     let out = sph(&dir, &["scenes"]);
     assert_success(&out);
     let text = stdout(&out);
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines.len(), 4, "{text}");
+    assert_eq!(lines.len(), sph_sim::scenes::BUILTIN.len(), "{text}");
     for ((name, description), line) in sph_sim::scenes::BUILTIN.iter().zip(&lines) {
         assert!(line.starts_with(name), "{line}");
         assert!(line.ends_with(description), "{line}");
@@ -341,6 +341,10 @@ fn scenes_lists_the_four_builtins() {
         "hydrostatic",
         "martin-moyce",
         "bench-dam-break",
+        "falling-blocks",
+        "falling-blocks-low",
+        "dam-break-pair",
+        "column-sphere",
     ] {
         assert!(text.contains(name), "{text}");
     }

@@ -32,8 +32,9 @@ use crate::IoError;
 use crate::fs::{read_file, write_file_atomic};
 
 /// Property names written for every frame; extra scalar fields may not use them.
-pub const RESERVED_PLY_NAMES: [&str; 9] =
-    ["x", "y", "z", "vx", "vy", "vz", "density", "pressure", "id"];
+pub const RESERVED_PLY_NAMES: [&str; 10] = [
+    "x", "y", "z", "vx", "vy", "vz", "density", "pressure", "id", "material",
+];
 
 /// Name used in errors of [`write_ply_to`] and [`encode_ply`], which have no file.
 const NO_FILE: &str = "<writer>";
@@ -62,6 +63,9 @@ pub struct Frame<'a> {
     /// digits and `_`, not start with a digit, be unique and not be one of
     /// [`RESERVED_PLY_NAMES`].
     pub scalars: &'a [(&'a str, &'a [Real])],
+    /// Material index of each particle in the scene's material table, if written
+    /// (`material`, PLY `int`, after `id`).
+    pub material: Option<&'a [u16]>,
     /// Further header comments, written after the time comment. Each must be a single line
     /// without control characters and must not start with the word `time`.
     pub comments: &'a [&'a str],
@@ -85,6 +89,7 @@ impl<'a> Frame<'a> {
             pressure,
             id,
             scalars: &[],
+            material: None,
             comments: &[],
         }
     }
@@ -92,6 +97,14 @@ impl<'a> Frame<'a> {
     /// The same frame with these extra scalar fields.
     pub fn with_scalars(self, scalars: &'a [(&'a str, &'a [Real])]) -> Self {
         Frame { scalars, ..self }
+    }
+
+    /// The same frame with the material index of each particle.
+    pub fn with_material(self, material: &'a [u16]) -> Self {
+        Frame {
+            material: Some(material),
+            ..self
+        }
     }
 
     /// The same frame with these extra header comments.
@@ -117,6 +130,7 @@ impl<'a> Frame<'a> {
             ("density", self.density.len()),
             ("pressure", self.pressure.len()),
             ("id", self.id.len()),
+            ("material", self.material.map_or(n, |m| m.len())),
         ];
         for (name, len) in lengths {
             if len != n {
@@ -227,10 +241,15 @@ fn encode(frame: &Frame<'_>) -> Result<Vec<u8>, String> {
     for (name, _) in frame.scalars {
         let _ = writeln!(header, "property float {name}");
     }
-    header.push_str("property int id\nend_header\n");
+    header.push_str("property int id\n");
+    if frame.material.is_some() {
+        header.push_str("property int material\n");
+    }
+    header.push_str("end_header\n");
 
     let k = frame.scalars.len();
-    let stride = 4 * (8 + k) + 4;
+    let ints = if frame.material.is_some() { 2 } else { 1 };
+    let stride = 4 * (8 + k) + 4 * ints;
     let payload = n
         .checked_mul(stride)
         .and_then(|p| p.checked_add(header.len()))
@@ -260,7 +279,10 @@ fn encode(frame: &Frame<'_>) -> Result<Vec<u8>, String> {
             put(record, 32 + 4 * j, to_f32(values[i]).to_le_bytes());
         }
         // validate() checked that every id fits an i32.
-        put(record, stride - 4, (*id as i32).to_le_bytes());
+        put(record, 32 + 4 * k, (*id as i32).to_le_bytes());
+        if let Some(material) = frame.material {
+            put(record, 36 + 4 * k, i32::from(material[i]).to_le_bytes());
+        }
     }
     Ok(bytes)
 }

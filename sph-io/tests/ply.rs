@@ -852,3 +852,31 @@ proptest! {
         check_round_trip(&p, &data);
     }
 }
+
+#[test]
+fn material_indices_are_written_as_an_integer_property_after_id() {
+    let p = Particles::new(5);
+    let material: Vec<u16> = vec![0, 1, 1, 0, 65535];
+    let bytes = p.with(|frame| encode_ply(&frame.with_material(&material)).expect("encodes"));
+    let data = parse_ply(&bytes, "memory").expect("parses");
+    let names: Vec<&str> = data.properties.iter().map(|q| q.name.as_str()).collect();
+    let id_at = names.iter().position(|&n| n == "id").expect("id");
+    assert_eq!(names[id_at + 1], "material");
+    assert_eq!(data.properties[id_at + 1].ty, PlyScalarType::Int);
+    let read = data.column("material").expect("material column");
+    let expected: Vec<f64> = material.iter().map(|&m| m as f64).collect();
+    assert_eq!(read, expected.as_slice());
+    assert_eq!(data.ids.as_deref(), Some(p.id.as_slice()));
+    // The other columns are unchanged by the extra property.
+    assert_eq!(data.column("viscosity").map(|c| c.len()), Some(5));
+}
+
+#[test]
+fn a_material_slice_of_the_wrong_length_is_refused() {
+    let p = Particles::new(4);
+    let material: Vec<u16> = vec![0, 1];
+    let err = p
+        .with(|frame| encode_ply(&frame.with_material(&material)))
+        .expect_err("refused");
+    assert!(err.to_string().contains("material"), "{err}");
+}

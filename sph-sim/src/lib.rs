@@ -25,7 +25,9 @@ pub use recording::Recorder;
 pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};
 pub use stages::{Pipeline, Stage};
-pub use stats::{RunSummary, StepStats};
+pub use stats::{MaterialStats, RunSummary, StepStats};
 pub use world::{World, WorldParts};
 
 pub use sph_kernels::math::{Real, Vector};
+pub use sph_rheology;
+pub use sph_solvers;

@@ -14,6 +14,8 @@ pub struct Recorder {
     stats: CsvWriter,
     frames_written: usize,
     write_frames: bool,
+    /// Materials with columns in `stats.csv`.
+    materials: usize,
 }
 
 impl Recorder {
@@ -24,10 +26,12 @@ impl Recorder {
             sph_io::ensure_dir(out.join("frames"))?;
         }
         sph_io::write_json_pretty(out.join("scene.json"), sim.scene())?;
-        let stats = CsvWriter::create(out.join("stats.csv"), &StepStats::COLUMNS)?;
+        let materials = sim.tracked_materials();
+        let stats = CsvWriter::create(out.join("stats.csv"), &StepStats::columns(materials))?;
         Ok(Self {
             out: out.to_path_buf(),
             stats,
+            materials: materials.len(),
             frames_written: 0,
             write_frames,
         })
@@ -52,10 +56,13 @@ impl Recorder {
 /// Writes the current state of `sim` as a PLY frame.
 pub fn write_frame(path: &Path, sim: &Simulation) -> Result<(), SimError> {
     let f = sim.fluid();
-    let scalars: Vec<(&str, &[sph_kernels::math::Real])> = f
-        .scalars
-        .iter()
-        .map(|s| (s.name, s.values.as_slice()))
+    // Shear-dependent fluids export the viscosity each particle had in the step; scenes with
+    // several materials, or any shear-dependent one, the material index of each particle.
+    let tracked = !sim.tracked_materials().is_empty();
+    let scalars: Vec<(&str, &[sph_kernels::math::Real])> = tracked
+        .then_some(("viscosity", f.viscosity.as_slice()))
+        .into_iter()
+        .chain(f.scalars.iter().map(|s| (s.name, s.values.as_slice())))
         .collect();
     let frame = Frame::new(
         sim.time() as f64,
@@ -66,13 +73,18 @@ pub fn write_frame(path: &Path, sim: &Simulation) -> Result<(), SimError> {
         &f.id,
     )
     .with_scalars(&scalars);
+    let frame = if tracked || sim.scene().materials.len() > 1 {
+        frame.with_material(&f.material)
+    } else {
+        frame
+    };
     sph_io::write_ply(path, &frame)?;
     Ok(())
 }
 
 impl Observer for Recorder {
     fn on_step(&mut self, _sim: &Simulation, stats: &StepStats) -> Result<(), SimError> {
-        self.stats.write_row(&stats.csv_row())?;
+        self.stats.write_row(&stats.csv_row(self.materials))?;
         Ok(())
     }
 

@@ -121,18 +121,45 @@ pub struct Material {
     pub name: String,
     /// Rest density `rho0` (kg/m^3).
     pub density: Real,
-    /// Kinematic viscosity `nu` (m^2/s); `mu / rho0` for a dynamic viscosity `mu`.
+    /// Kinematic viscosity `nu` (m^2/s) of a Newtonian fluid; `mu / rho0` for a dynamic
+    /// viscosity `mu`. Leave it out (0) when `rheology` is given.
     #[serde(default)]
     pub viscosity: Real,
+    /// A viscosity that depends on the shear rate (Cross, Carreau, power law,
+    /// Herschel-Bulkley, Casson, tabulated; see `sph_rheology::RheologyConfig`), with its
+    /// parameters in the units it states. None: the constant `viscosity`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rheology: Option<sph_rheology::RheologyConfig>,
 }
 
 impl Material {
     /// Water at 20 C: `rho0 = 1000`, `nu = 1e-6`.
     pub fn water() -> Self {
+        Self::newtonian("water", 1000.0, 1.0e-6)
+    }
+
+    /// A Newtonian fluid of rest density `density` (kg/m^3) and kinematic viscosity
+    /// `viscosity` (m^2/s).
+    pub fn newtonian(name: impl Into<String>, density: Real, viscosity: Real) -> Self {
         Self {
-            name: "water".into(),
-            density: 1000.0,
-            viscosity: 1.0e-6,
+            name: name.into(),
+            density,
+            viscosity,
+            rheology: None,
+        }
+    }
+
+    /// A fluid of rest density `density` (kg/m^3) whose viscosity follows `rheology`.
+    pub fn non_newtonian(
+        name: impl Into<String>,
+        density: Real,
+        rheology: sph_rheology::RheologyConfig,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            density,
+            viscosity: 0.0,
+            rheology: Some(rheology),
         }
     }
 }
@@ -304,9 +331,16 @@ pub enum PressureConfig {
         /// Average divergence error tolerance, fraction of `rho0 / dt`.
         #[serde(default = "default_divergence_tolerance")]
         divergence_tolerance: Real,
-        /// Minimum constant-density iterations.
-        #[serde(default = "default_min_density_iterations")]
-        min_density_iterations: usize,
+        /// Minimum constant-density iterations. Left out: 1 for fluid with a free surface, 0
+        /// for a fluid that fills an enclosed domain. With a free surface, a solve that may
+        /// stop before its first iteration keeps only the warm start, half the previous
+        /// pressure, so over a run of short (viscosity-bound) steps the pressure fades and the
+        /// fluid collapses into itself: the falling blocks of E1 then threw particles out at
+        /// 20-40 m/s. In an enclosed channel, a forced iteration on a residual at round-off
+        /// level injects noise at a rate that grows as the step shrinks: a Cross fluid in the
+        /// channel of VALIDATION.md section 3 went from 1.7% to 570% profile error with it.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        min_density_iterations: Option<usize>,
         /// Maximum constant-density iterations.
         #[serde(default = "default_max_iterations")]
         max_density_iterations: usize,
@@ -347,9 +381,6 @@ fn default_density_tolerance() -> Real {
 fn default_divergence_tolerance() -> Real {
     0.001
 }
-fn default_min_density_iterations() -> usize {
-    0
-}
 fn default_min_divergence_iterations() -> usize {
     0
 }
@@ -375,7 +406,7 @@ impl PressureConfig {
         PressureConfig::Dfsph {
             density_tolerance: default_density_tolerance(),
             divergence_tolerance: default_divergence_tolerance(),
-            min_density_iterations: default_min_density_iterations(),
+            min_density_iterations: None,
             max_density_iterations: default_max_iterations(),
             min_divergence_iterations: default_min_divergence_iterations(),
             max_divergence_iterations: default_max_iterations(),

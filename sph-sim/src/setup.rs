@@ -17,6 +17,8 @@ use crate::scene::{
     ViscosityMean, WallCondition,
 };
 use crate::{SceneError, SimError};
+use sph_rheology::ViscosityModel;
+use std::sync::Arc;
 
 pub(crate) fn v(a: Vec3) -> Vector {
     Vector::new(a[0], a[1], a[2])
@@ -148,8 +150,29 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                 format!("duplicate material name `{}`", m.name),
             ));
         }
+        if let Some(ch) = m
+            .name
+            .chars()
+            .find(|&ch| ch == ',' || ch == '"' || ch.is_control())
+        {
+            return Err(c.err(
+                format!("{p}.name"),
+                format!("{ch:?} is not allowed (material names head columns of stats.csv)"),
+            ));
+        }
         c.positive(&format!("{p}.density"), m.density)?;
         c.non_negative(&format!("{p}.viscosity"), m.viscosity)?;
+        if let Some(rheology) = &m.rheology {
+            if m.viscosity != 0.0 {
+                return Err(c.err(
+                    format!("{p}.viscosity"),
+                    "give either `viscosity` (a Newtonian fluid) or `rheology`, not both",
+                ));
+            }
+            rheology
+                .build(m.density)
+                .map_err(|e| c.err(format!("{p}.rheology"), e.to_string()))?;
+        }
     }
     if scene.materials.len() > u16::MAX as usize {
         return Err(c.err("materials", "too many materials"));
@@ -297,7 +320,7 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
             c.positive("pressure.divergence_tolerance", *divergence_tolerance)?;
             c.iterations(
                 "pressure.max_density_iterations",
-                *min_density_iterations,
+                min_density_iterations.unwrap_or(1),
                 *max_density_iterations,
             )?;
             c.iterations(
@@ -605,6 +628,9 @@ pub(crate) struct Built {
     pub max_speed: Real,
     pub pressure: Box<dyn PressureSolver>,
     pub viscosity: Vec<Box<dyn ViscositySolver>>,
+    /// Per material, its model where the viscosity depends on the shear rate; `None` when
+    /// every material is Newtonian (the scene then has no strain-rate and rheology stages).
+    pub rheology: Option<Vec<Option<Arc<dyn ViscosityModel>>>>,
     pub time_stepping: TimeStepping,
     pub initial_dt: Real,
 }
@@ -687,6 +713,37 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             .map(|b| b.expanded(h)),
     };
 
+    // Viscosity models, and the viscosity a particle of each material starts with (its
+    // model's value at rest). Newtonian limits (a Cross fluid with n = 0, ...) count as constant.
+    let mut models: Vec<Option<Arc<dyn ViscosityModel>>> = Vec::new();
+    let mut initial_viscosity: Vec<Real> = Vec::new();
+    for (i, m) in scene.materials.iter().enumerate() {
+        match &m.rheology {
+            Some(config) => {
+                let model = Arc::<dyn ViscosityModel>::from(
+                    config
+                        .build(m.density)
+                        .map_err(|e| c.err(format!("materials[{i}].rheology"), e.to_string()))?,
+                );
+                initial_viscosity.push(model.viscosity(0.0));
+                models.push((!model.is_newtonian()).then_some(model));
+            }
+            None => {
+                initial_viscosity.push(m.viscosity);
+                models.push(None);
+            }
+        }
+    }
+    // The largest viscosity any particle can reach, which bounds the explicit step.
+    let viscosity_ceiling = models.iter().any(Option::is_some).then(|| {
+        models
+            .iter()
+            .zip(&initial_viscosity)
+            .map(|(model, &nu0)| model.as_ref().map_or(nu0, |m| m.bounds().max))
+            .fold(0.0, Real::max)
+    });
+    let rheology = viscosity_ceiling.is_some().then_some(models);
+
     // Fluid.
     let mut fluid = FluidParticles::default();
     let mut v0_max: Real = 0.0;
@@ -753,7 +810,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 velocity,
                 mass,
                 material.density,
-                material.viscosity,
+                initial_viscosity[material_index],
             );
         }
     }
@@ -850,7 +907,11 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
                 enclosed,
                 density_tolerance,
                 divergence_tolerance,
-                min_density_iterations,
+                min_density_iterations: min_density_iterations.unwrap_or(if enclosed {
+                    0
+                } else {
+                    1
+                }),
                 max_density_iterations,
                 min_divergence_iterations,
                 max_divergence_iterations,
@@ -881,7 +942,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         WallCondition::Slip => WallFriction::Slip,
     };
     let mut viscosity: Vec<Box<dyn ViscositySolver>> = Vec::new();
-    if scene.materials.iter().any(|m| m.viscosity > 0.0) {
+    if initial_viscosity.iter().any(|&nu| nu > 0.0) {
         struct Normalised {
             wall: WallFriction,
             spacing: Vector,
@@ -907,6 +968,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             ViscosityMean::Harmonic => PairMean::Harmonic,
         };
         s.cfl = scene.viscosity.cfl;
+        s.viscosity_ceiling = viscosity_ceiling;
         viscosity.push(Box::new(s));
     }
     if let Some(av) = scene.viscosity.artificial {
@@ -941,6 +1003,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         max_speed,
         pressure,
         viscosity,
+        rheology,
         time_stepping,
         initial_dt,
     })

@@ -6,8 +6,8 @@ use sph_solvers::{FluidParticles, Neighborhood};
 use crate::scene::Scene;
 use crate::stages::{
     Advection, BoundaryCorrection, DensitySummation, KernelEvaluation, NeighborSearch,
-    NonPressureForces, Pipeline, PressureSolve, PressureStart, StabilityCheck, TimeStepSelection,
-    VelocityPrediction,
+    NonPressureForces, Pipeline, PressureSolve, PressureStart, Rheology, StabilityCheck,
+    StrainRate, TimeStepSelection, VelocityPrediction,
 };
 use crate::{RunSummary, SimError, StepStats, World};
 
@@ -30,6 +30,7 @@ pub struct Simulation {
     scene: Scene,
     last: StepStats,
     next_frame: usize,
+    tracked_materials: Vec<String>,
 }
 
 impl Simulation {
@@ -50,6 +51,11 @@ impl Simulation {
         neighborhood.fluid = sph_neighbors::NeighborLists::new();
         let has_boundary = !built.boundary.is_empty();
         let has_walls = !built.walls.is_empty();
+        let rheology = built.rheology;
+        let wall = match scene.viscosity.wall {
+            crate::scene::WallCondition::NoSlip => sph_solvers::WallFriction::NoSlip,
+            crate::scene::WallCondition::Slip => sph_solvers::WallFriction::Slip,
+        };
         let world = World {
             fluid: built.fluid,
             boundary: built.boundary,
@@ -67,6 +73,7 @@ impl Simulation {
             time: 0.0,
             step: 0,
             dt: built.initial_dt,
+            flow_dt: built.initial_dt,
             last_pressure_iterations: 0,
             next_stop: None,
         };
@@ -75,6 +82,16 @@ impl Simulation {
         pipeline.push(Box::new(KernelEvaluation::new(scene.kernel)));
         pipeline.push(Box::new(DensitySummation));
         pipeline.push(Box::new(PressureStart::new(world.pressure.name())));
+        // Shear-dependent viscosity only where a material has one (MODEL.md: after the
+        // divergence-free solve, before the forces).
+        let tracked_materials = match rheology {
+            Some(models) => {
+                pipeline.push(Box::new(StrainRate::new(wall)));
+                pipeline.push(Box::new(Rheology::new(models)));
+                scene.materials.iter().map(|m| m.name.clone()).collect()
+            }
+            None => Vec::new(),
+        };
         pipeline.push(Box::new(NonPressureForces));
         pipeline.push(Box::new(TimeStepSelection::default()));
         pipeline.push(Box::new(VelocityPrediction));
@@ -92,7 +109,15 @@ impl Simulation {
             scene: scene.clone(),
             last: StepStats::default(),
             next_frame: 0,
+            tracked_materials,
         })
+    }
+
+    /// Names of the materials whose mean viscosity and shear rate each step records
+    /// ([`StepStats::materials`], columns of `stats.csv`): every material of a scene with a
+    /// shear-dependent viscosity, none otherwise.
+    pub fn tracked_materials(&self) -> &[String] {
+        &self.tracked_materials
     }
 
     /// Advances by one time step.

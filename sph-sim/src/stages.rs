@@ -159,6 +159,9 @@ impl Stage for NeighborSearch {
             let perm = morton_permutation(&world.fluid.position, h);
             world.fluid.permute(&perm);
             world.pressure.reorder(&perm);
+            for visc in &mut world.viscosity {
+                visc.reorder(&perm);
+            }
         }
         let periodicity = world.neighborhood.periodicity;
         match &mut self.fluid_grid {
@@ -375,10 +378,16 @@ impl Stage for TimeStepSelection {
             sph_solvers::TimeStepping::Adaptive { .. } => Some(dt_prev),
             _ => None,
         };
+        let pressure_bound = world.pressure.max_time_step(r);
         world.dt = world
             .time_stepping
             .select(v_max, r, bounds.chain([steer]))
             .map_err(solver_failed(world.step, world.time))?;
+        world.flow_dt = world
+            .time_stepping
+            .select(v_max, r, [pressure_bound, steer])
+            .unwrap_or(world.dt)
+            .max(world.dt);
         self.chosen = world.dt;
         // Land on the next frame or the end of the run rather than step past it (adaptive
         // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
@@ -562,6 +571,131 @@ impl Stage for StabilityCheck {
         }
         stats.max_speed = f.max_speed();
         stats.kinetic_energy = f.kinetic_energy();
+        Ok(())
+    }
+}
+
+/// The shear rate of every fluid particle, into the field [`StrainRate::FIELD`]: the corrected
+/// velocity gradient over fluid, mirror and boundary neighbours (walls at their velocity shear
+/// the fluid), `gamma_dot = sqrt(0.5 D:D)` with `D = grad v + grad v^T`
+/// (`sph_solvers::strain_rate`). Assembled only for scenes with a shear-dependent viscosity,
+/// after the divergence-free solve, so that the viscosity follows the corrected velocities.
+pub struct StrainRate {
+    wall: sph_solvers::WallFriction,
+}
+
+impl StrainRate {
+    /// Stage name.
+    pub const NAME: &'static str = "strain-rate";
+    /// Name of the per-particle field it writes (1/s), also the PLY property.
+    pub const FIELD: &'static str = "shear_rate";
+
+    /// The stage for walls with friction `wall` (the viscosity's wall condition).
+    pub fn new(wall: sph_solvers::WallFriction) -> Self {
+        Self { wall }
+    }
+}
+
+impl Stage for StrainRate {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        let mut rates = std::mem::take(world.fluid.scalar_mut_or_insert(Self::FIELD, 0.0));
+        rates.resize(world.fluid.len(), 0.0);
+        let parts = world.parts();
+        sph_solvers::strain_rate::compute_shear_rates(
+            parts.fluid,
+            &parts.ctx,
+            self.wall,
+            &mut rates,
+        );
+        *world.fluid.scalar_mut_or_insert(Self::FIELD, 0.0) = rates;
+        Ok(())
+    }
+}
+
+/// Fills each fluid particle's viscosity from its material's [`sph_rheology::ViscosityModel`]
+/// at the particle's shear rate (field [`StrainRate::FIELD`]), times the per-particle factor
+/// [`Rheology::FACTOR_FIELD`] where some stage (temperature) provides one; particles of
+/// materials without a model keep their constant viscosity. Records the mean viscosity and
+/// shear rate per material in [`StepStats::materials`].
+pub struct Rheology {
+    /// Per material of the scene, its model if its viscosity depends on the shear rate.
+    models: Vec<Option<std::sync::Arc<dyn sph_rheology::ViscosityModel>>>,
+}
+
+impl Rheology {
+    /// Stage name.
+    pub const NAME: &'static str = "rheology";
+    /// Optional per-particle field multiplying the model's viscosity (dimensionless), written
+    /// by a stage before this one, such as a temperature dependence.
+    pub const FACTOR_FIELD: &'static str = "viscosity_factor";
+
+    /// The stage for the scene's materials, in the scene's order (`None`: constant viscosity).
+    pub fn new(models: Vec<Option<std::sync::Arc<dyn sph_rheology::ViscosityModel>>>) -> Self {
+        Self { models }
+    }
+}
+
+impl Stage for Rheology {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        use rayon::prelude::*;
+        let f = &mut world.fluid;
+        let n = f.len();
+        let Some(rates) = f.scalars.iter().position(|s| s.name == StrainRate::FIELD) else {
+            return Err(SimError::Other(format!(
+                "stage `{}` needs the field `{}`: put the `{}` stage before it",
+                Self::NAME,
+                StrainRate::FIELD,
+                StrainRate::NAME
+            )));
+        };
+        let factor = f.scalars.iter().position(|s| s.name == Self::FACTOR_FIELD);
+        let (rates, factor) = (
+            &f.scalars[rates].values,
+            factor.map(|k| &f.scalars[k].values),
+        );
+        let models = &self.models;
+        let material = &f.material;
+        f.viscosity
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(parallel::CHUNK)
+            .for_each(|(i, nu)| {
+                if let Some(Some(model)) = models.get(material[i] as usize) {
+                    let scale = factor.map_or(1.0, |k| k[i]);
+                    *nu = model.viscosity(rates[i]) * scale;
+                }
+            });
+        stats.materials = (0..models.len())
+            .map(|m| {
+                let of = |i: usize| material[i] as usize == m;
+                let count = (0..n).filter(|&i| of(i)).count();
+                let mean = |value: &(dyn Fn(usize) -> Real + Sync)| {
+                    parallel::deterministic_sum(n, |i| if of(i) { value(i) } else { 0.0 })
+                        / count as Real
+                };
+                crate::stats::MaterialStats {
+                    particles: count,
+                    mean_viscosity: if count > 0 {
+                        mean(&|i| f.viscosity[i])
+                    } else {
+                        Real::NAN
+                    },
+                    mean_shear_rate: if count > 0 {
+                        mean(&|i| rates[i])
+                    } else {
+                        Real::NAN
+                    },
+                }
+            })
+            .collect();
         Ok(())
     }
 }

@@ -2,6 +2,17 @@
 
 use sph_kernels::math::{Real, Vector};
 
+/// Statistics of one material in one step, recorded by the rheology stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MaterialStats {
+    /// Fluid particles of the material.
+    pub particles: usize,
+    /// Mean kinematic viscosity of its particles (m^2/s); NaN without particles.
+    pub mean_viscosity: Real,
+    /// Mean shear rate of its particles (1/s); NaN without particles.
+    pub mean_shear_rate: Real,
+}
+
 /// What one time step did and measured. One row of `stats.csv`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StepStats {
@@ -36,6 +47,9 @@ pub struct StepStats {
     pub wall_seconds: f64,
     /// Wall time of each stage, in pipeline order (s).
     pub stage_seconds: Vec<(&'static str, f64)>,
+    /// Per material, in the scene's order, for scenes with a shear-dependent viscosity (empty
+    /// otherwise).
+    pub materials: Vec<MaterialStats>,
 }
 
 impl StepStats {
@@ -57,8 +71,35 @@ impl StepStats {
         "boundary_force_z",
     ];
 
-    /// The row of `stats.csv`.
-    pub fn csv_row(&self) -> Vec<sph_io::CsvValue> {
+    /// Column names of `stats.csv`: [`Self::COLUMNS`], then `mean_viscosity_<name>` and
+    /// `mean_shear_rate_<name>` for each material of `per_material`, in order (the scene's
+    /// materials when it tracks them, see `Simulation::tracked_materials`).
+    pub fn columns<S: AsRef<str>>(per_material: &[S]) -> Vec<String> {
+        let mut columns: Vec<String> = Self::COLUMNS.iter().map(|c| c.to_string()).collect();
+        for name in per_material {
+            columns.push(format!("mean_viscosity_{}", name.as_ref()));
+            columns.push(format!("mean_shear_rate_{}", name.as_ref()));
+        }
+        columns
+    }
+
+    /// The row of `stats.csv` for the header [`Self::columns`] of `materials` materials: a
+    /// material the step did not record is written as NaN.
+    pub fn csv_row(&self, materials: usize) -> Vec<sph_io::CsvValue> {
+        let mut row = self.fixed_row();
+        for m in 0..materials {
+            let s = self.materials.get(m).copied().unwrap_or(MaterialStats {
+                particles: 0,
+                mean_viscosity: Real::NAN,
+                mean_shear_rate: Real::NAN,
+            });
+            row.push((s.mean_viscosity as f64).into());
+            row.push((s.mean_shear_rate as f64).into());
+        }
+        row
+    }
+
+    fn fixed_row(&self) -> Vec<sph_io::CsvValue> {
         vec![
             self.step.into(),
             (self.time as f64).into(),

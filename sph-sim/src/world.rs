@@ -44,6 +44,9 @@ pub struct World {
     pub step: u64,
     /// Current step size (s): the previous step's until the time-step stage chooses anew.
     pub dt: Real,
+    /// The step the CFL condition and the pressure solver alone would allow (s), chosen with
+    /// `dt` by the time-step stage; longer than `dt` when a viscous bound is the binding one.
+    pub flow_dt: Real,
     /// Time the current step must not pass (the next frame or the end of the run), if any;
     /// the adaptive step is shortened to land on it.
     pub next_stop: Option<Real>,
@@ -77,6 +80,7 @@ impl World {
                 neighborhood: &self.neighborhood,
                 boundary: &self.boundary,
                 dt: self.dt,
+                flow_dt: self.flow_dt.max(self.dt),
                 body_force,
             },
         }

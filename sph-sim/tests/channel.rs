@@ -63,6 +63,7 @@ fn channel_at(flow: Flow, origin: [Real; 3], size: [Real; 3], dx: Real, wcsph: b
             name: "water".into(),
             density: 1000.0,
             viscosity: NU,
+            rheology: None,
         })
         .fluid_box("water", origin, max)
         .boundary(Boundary::Container {

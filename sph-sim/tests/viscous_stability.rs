@@ -25,6 +25,7 @@ fn scene(time_step: TimeStepConfig, cfl: Real) -> Scene {
             name: "syrup".into(),
             density: 1000.0,
             viscosity: NU,
+            rheology: None,
         })
         .fluid_box("syrup", [0.0; 3], [lx, ly, lz])
         .boundary(Boundary::Container {

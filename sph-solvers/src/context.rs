@@ -14,6 +14,11 @@ pub struct StepContext<'a> {
     pub boundary: &'a BoundaryParticles,
     /// Time step size of the step (s).
     pub dt: Real,
+    /// The step the flow alone would allow (s): the CFL condition and the pressure solver's
+    /// bounds, without the viscous bound. Equal to `dt` unless an explicit viscosity forces a
+    /// shorter step; the density solver spreads the removal of an accumulated density error
+    /// over this time (see `DfsphParams`).
+    pub flow_dt: Real,
     /// Body force per unit mass acting in the step (gravity, m/s^2).
     pub body_force: Vector,
 }

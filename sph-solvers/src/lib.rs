@@ -1,5 +1,5 @@
-//! SPH solvers: pressure (WCSPH, DFSPH), explicit viscosity, density summation and time-step
-//! control, over structure-of-arrays fluid storage.
+//! SPH solvers: pressure (WCSPH, DFSPH), explicit viscosity, the velocity gradient and shear
+//! rate, density summation and time-step control, over structure-of-arrays fluid storage.
 //!
 //! Solvers are trait objects ([`PressureSolver`], [`ViscositySolver`]) chosen once per scene;
 //! inside them every neighbour loop reads kernel values precomputed per pair in the
@@ -15,6 +15,7 @@ mod fluid;
 mod neighborhood;
 pub mod parallel;
 mod pressure;
+pub mod strain_rate;
 mod timestep;
 mod viscosity;
 

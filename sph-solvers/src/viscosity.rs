@@ -47,6 +47,11 @@ pub trait ViscositySolver: Send {
 
     /// Largest stable time step for the current viscosities, if the solver limits it.
     fn max_time_step(&self, fluid: &FluidParticles, particle_radius: Real) -> Option<Real>;
+
+    /// Reorders per-particle state the solver keeps between steps: new index `k` takes old
+    /// particle `perm[k]` (see `FluidParticles::permute`). Solvers without such state keep the
+    /// default, which does nothing.
+    fn reorder(&mut self, _perm: &[u32]) {}
 }
 
 /// How fluid particles rub against walls.
@@ -125,8 +130,17 @@ pub struct ExplicitViscosity {
     pub eigenvalue_ratio: Real,
     /// Fraction of the stability limit `2 / lambda_max` the time step may use.
     pub cfl: Real,
+    /// The largest viscosity any particle can reach (m^2/s), for fluids whose viscosity changes
+    /// during the run (rheology, temperature). When set, the time step is bounded with this
+    /// viscosity on the current geometry, not with the current viscosities, so that a particle
+    /// whose viscosity rises in the next step cannot exceed the stability limit. `None`: the
+    /// current viscosities (they are constant in time).
+    pub viscosity_ceiling: Option<Real>,
     /// Largest diagonal `D_i` of the last call (1/s); 0 before the first.
     largest_diagonal: Real,
+    /// Largest diagonal per unit viscosity `D_i / nu` of the last call (1/m^2), kept only with a
+    /// [`Self::viscosity_ceiling`].
+    largest_geometric_diagonal: Real,
 }
 
 impl ExplicitViscosity {
@@ -140,7 +154,9 @@ impl ExplicitViscosity {
             normalization: Vector::ONE,
             eigenvalue_ratio: 2.0,
             cfl: 0.8,
+            viscosity_ceiling: None,
             largest_diagonal: 0.0,
+            largest_geometric_diagonal: 0.0,
         }
     }
 
@@ -198,8 +214,10 @@ impl ViscositySolver for ExplicitViscosity {
         let nu = &fluid.viscosity;
         if nu.iter().all(|&v| v == 0.0) {
             self.largest_diagonal = 0.0;
+            self.largest_geometric_diagonal = 0.0;
             return Ok(ViscosityReport::default());
         }
+        let geometric = self.viscosity_ceiling.is_some();
         let nb = ctx.neighborhood;
         let h = 0.5 * nb.support_radius;
         let eta2 = self.eta_factor * h * h;
@@ -228,17 +246,20 @@ impl ViscositySolver for ExplicitViscosity {
             &ctx.boundary.volume,
         );
         let ghosts = &nb.ghosts;
-        let diagonals: Vec<Real> = fluid
+        let diagonals: Vec<(Real, Real)> = fluid
             .acceleration
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(chunk, acc)| {
                 let mut largest: Real = 0.0;
+                let mut largest_geometric: Real = 0.0;
                 for (k, a) in acc.iter_mut().enumerate() {
                     let i = chunk * CHUNK + k;
                     let (xi, vi, nui, rhoi) = (x[i], v[i], nu[i], rho[i]);
                     let mut sum = Vector::ZERO;
                     let mut diagonal = 0.0;
+                    // The diagonal with unit viscosity, for the time-step bound of a ceiling.
+                    let mut unit_diagonal = 0.0;
                     ctx.for_fluid(i, |j, _, g| {
                         let xij = per.separation(xi, x[j]);
                         let r2 = xij.length_squared();
@@ -249,6 +270,11 @@ impl ViscositySolver for ExplicitViscosity {
                             / (r2 + eta2);
                         sum += kij * (v[j] - vi);
                         diagonal += kij;
+                        if geometric {
+                            unit_diagonal +=
+                                weight(xij, r2) * (2.0 * m[j] / (rhoi + rho[j])) * (-xij.dot(g))
+                                    / (r2 + eta2);
+                        }
                     });
                     ctx.for_ghost(i, |gh, s, _, g| {
                         let xig = per.separation(xi, ghosts.position[gh]);
@@ -265,7 +291,15 @@ impl ViscositySolver for ExplicitViscosity {
                         };
                         sum += kig * (image - vi);
                         // The particle's own image moves against it: twice the coefficient.
+                        let twice = if s == i { 2.0 } else { 1.0 };
                         diagonal += if s == i { 2.0 * kig } else { kig };
+                        if geometric {
+                            unit_diagonal += twice
+                                * weight(xig, r2)
+                                * (2.0 * m[s] / (rhoi + rho[s]))
+                                * (-xig.dot(g))
+                                / (r2 + eta2);
+                        }
                     });
                     if no_slip {
                         ctx.for_boundary(i, |b, _, g| {
@@ -274,21 +308,37 @@ impl ViscositySolver for ExplicitViscosity {
                             let kib = weight(xib, r2) * nui * vol[b] * (-xib.dot(g)) / (r2 + eta2);
                             sum += kib * (vb[b] - vi);
                             diagonal += kib;
+                            if geometric {
+                                unit_diagonal +=
+                                    weight(xib, r2) * vol[b] * (-xib.dot(g)) / (r2 + eta2);
+                            }
                         });
                     }
                     *a += sum;
                     largest = largest.max(diagonal);
+                    largest_geometric = largest_geometric.max(unit_diagonal);
                 }
-                largest
+                (largest, largest_geometric)
             })
             .collect();
-        self.largest_diagonal = diagonals.into_iter().fold(0.0, Real::max);
+        let (largest, largest_geometric) = diagonals
+            .into_iter()
+            .fold((0.0, 0.0), |(a, b): (Real, Real), (c, d)| {
+                (a.max(c), b.max(d))
+            });
+        self.largest_diagonal = largest;
+        self.largest_geometric_diagonal = largest_geometric;
         Ok(ViscosityReport::default())
     }
 
     fn max_time_step(&self, _fluid: &FluidParticles, _particle_radius: Real) -> Option<Real> {
-        (self.largest_diagonal > 0.0)
-            .then(|| self.cfl * 2.0 / (self.eigenvalue_ratio * self.largest_diagonal))
+        // Every pair viscosity (arithmetic or harmonic mean) is at most the ceiling, so the
+        // diagonal is at most `ceiling * D_i / nu`.
+        let diagonal = match self.viscosity_ceiling {
+            Some(ceiling) => ceiling * self.largest_geometric_diagonal,
+            None => self.largest_diagonal,
+        };
+        (diagonal > 0.0).then(|| self.cfl * 2.0 / (self.eigenvalue_ratio * diagonal))
     }
 }
 

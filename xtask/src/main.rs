@@ -40,6 +40,9 @@ enum Task {
         /// Also print the raw JSON line of `sph bench --json`.
         #[arg(long)]
         json: bool,
+        /// Fluid of the scene (`sph bench --fluid`): inviscid, newtonian or cross.
+        #[arg(long, value_name = "FLUID", default_value = "inviscid")]
+        fluid: String,
     },
 }
 
@@ -174,7 +177,7 @@ fn number(v: &serde_json::Value, key: &str) -> Result<f64> {
         .with_context(|| format!("`sph bench --json` gave no number `{key}`: {v}"))
 }
 
-fn bench(threads: usize, steps: u64, warmup: u64, raw: bool) -> Result<()> {
+fn bench(threads: usize, steps: u64, warmup: u64, fluid: &str, raw: bool) -> Result<()> {
     let (threads, steps, warmup) = (threads.to_string(), steps.to_string(), warmup.to_string());
     let args = [
         "run",
@@ -192,6 +195,8 @@ fn bench(threads: usize, steps: u64, warmup: u64, raw: bool) -> Result<()> {
         &steps,
         "--warmup",
         &warmup,
+        "--fluid",
+        fluid,
     ];
     eprintln!("== {}", shown(&[], "cargo", &args));
     let out = command("cargo", &args)
@@ -213,8 +218,9 @@ fn bench(threads: usize, steps: u64, warmup: u64, raw: bool) -> Result<()> {
 fn print_report(v: &serde_json::Value) -> Result<()> {
     let fluid = number(v, "fluid_particles")?;
     println!(
-        "Benchmark {} ({} fluid, {} boundary particles), {} threads, {} warm-up + {} timed steps, release build",
+        "Benchmark {}, {} fluid ({} fluid, {} boundary particles), {} threads, {} warm-up + {} timed steps, release build",
         v["scene"].as_str().unwrap_or("?"),
+        v["fluid"].as_str().unwrap_or("?"),
         fluid,
         v["boundary_particles"],
         v["threads"],
@@ -269,7 +275,8 @@ fn main() -> ExitCode {
             steps,
             warmup,
             json,
-        } => bench(threads, steps, warmup, json),
+            fluid,
+        } => bench(threads, steps, warmup, &fluid, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -631,9 +631,17 @@ impl PressureSolver for Dfsph {
         if ctx.neighborhood.with_ghosts() {
             self.apply_image_weight(&mut fluid.velocity, &fluid.mass, ctx);
         }
-        let source = |this: &Self, i: usize, f: &FluidParticles| {
+        // The density error already present is removed over the flow's own step, not over a
+        // step that a viscous bound made shorter: removing it within one short step would move
+        // the particles at (error) h / dt, which grows without bound as dt shrinks.
+        let relax = (dt / ctx.flow_dt.max(dt)).min(1.0);
+        let source = move |this: &Self, i: usize, f: &FluidParticles| {
             let rate = this.density_rate(i, &f.velocity, &f.mass, ctx);
-            Some(f.density[i] + dt * rate - f.rest_density[i])
+            Some(if relax < 1.0 {
+                relax * (f.density[i] - f.rest_density[i]) + dt * rate
+            } else {
+                f.density[i] + dt * rate - f.rest_density[i]
+            })
         };
         self.warm_start(fluid, ctx, false);
         let mut kappa = std::mem::take(&mut self.kappa);

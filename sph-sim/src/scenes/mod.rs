@@ -1,5 +1,7 @@
 //! Built-in scenes, runnable by name from the command line (`sph run NAME`).
 
+pub mod thesis;
+
 use sph_kernels::KernelChoice;
 use sph_kernels::math::Real;
 
@@ -7,7 +9,7 @@ use crate::SceneBuilder;
 use crate::scene::{Boundary, Material, PressureConfig, Scene, TimeStepConfig};
 
 /// Name and one-line description of every built-in scene, the default first.
-pub const BUILTIN: [(&str, &str); 4] = [
+pub const BUILTIN: [(&str, &str); 8] = [
     (
         "dam-break",
         "3D dam break: a 0.5 x 0.8 x 0.6 m water column collapses in a 1.6 x 1.0 x 0.6 m tank (15k particles, 2 s)",
@@ -24,6 +26,22 @@ pub const BUILTIN: [(&str, &str); 4] = [
         "bench-dam-break",
         "benchmark: 32^3 = 32,768 particles (r = 0.0125) in a 2.0 x 1.2 x 0.8 m tank, DFSPH, fixed dt = 2 ms",
     ),
+    (
+        "falling-blocks",
+        "E1 A: shear-thinning and shear-thickening 0.5 m blocks fall 5 m onto a floor (Cross, 10-25 m^2/s; 2k particles, about 4 min)",
+    ),
+    (
+        "falling-blocks-low",
+        "E1 B: the blocks of E1 fall 0.1 m (Cross, 1-16 m^2/s; 2k particles, about 2 min)",
+    ),
+    (
+        "dam-break-pair",
+        "E2: columns of the two Cross fluids fall 5 m and break towards each other in a closed box (10-25 m^2/s; 2k particles, about 4 min)",
+    ),
+    (
+        "column-sphere",
+        "E3: a column of each Cross fluid falls onto a fixed sphere (15-30 m^2/s; 3k particles, about 4 min)",
+    ),
 ];
 
 /// The default scene of `sph run`.
@@ -36,6 +54,10 @@ pub fn builtin(name: &str) -> Option<Scene> {
         "hydrostatic" => hydrostatic(0.01, 0.4),
         "martin-moyce" => martin_moyce(20, 6),
         "bench-dam-break" => bench_dam_break(),
+        "falling-blocks" => thesis::falling_blocks("falling-blocks", 5.0, 10.0, 25.0, 10),
+        "falling-blocks-low" => thesis::falling_blocks("falling-blocks-low", 0.1, 1.0, 16.0, 10),
+        "dam-break-pair" => thesis::dam_break_pair(5.0, 8),
+        "column-sphere" => thesis::column_sphere(8),
         _ => return None,
     })
 }

@@ -1,0 +1,147 @@
+//! The velocity gradient and the shear rate per particle, for shear-dependent viscosity.
+
+use rayon::prelude::*;
+use sph_kernels::math::{Matrix, Real, Vector};
+
+use crate::parallel::CHUNK;
+use crate::{FluidParticles, StepContext, WallFriction};
+
+/// `a b^T`.
+#[inline(always)]
+fn outer(a: Vector, b: Vector) -> Matrix {
+    Matrix::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Below this determinant the gradient correction matrix of a particle is taken as singular (a
+/// particle with few neighbours, at a free surface or isolated) and the uncorrected sum is used.
+pub const MIN_CORRECTION_DETERMINANT: Real = 1.0e-3;
+
+/// Velocity gradient with corrected kernel gradients (Bonet & Lok 1999):
+///
+/// `J_i = L_i^-1 sum_j V_j grad W_ij (v_j - v_i)^T`, `L_i = sum_j V_j grad W_ij (x_j - x_i)^T`
+///
+/// so that `J_i[b][a] = d v_a / d x_b` is exact for every linear velocity field, at walls as
+/// well as in the bulk, whatever the particle arrangement. The sums run over the fluid
+/// neighbours (`V_j = m_j / rho_j`), the mirror images of fluid particles across container faces
+/// (with the image velocity of `wall`: `2 v_wall - v` for no-slip, the mirrored velocity for
+/// slip) and the boundary particles of obstacles (volume `V_b`; at their wall velocity with
+/// no-slip walls, at the particle's own velocity with slip walls, so they shape `L_i` without
+/// shearing the fluid). Where `det L_i` is below [`MIN_CORRECTION_DETERMINANT`] the uncorrected
+/// sum is used.
+pub fn velocity_gradient(
+    fluid: &FluidParticles,
+    ctx: &StepContext,
+    wall: WallFriction,
+    i: usize,
+) -> Matrix {
+    let nb = ctx.neighborhood;
+    let per = nb.periodicity;
+    let no_slip = wall == WallFriction::NoSlip;
+    let (x, v, m, rho) = (
+        &fluid.position,
+        &fluid.velocity,
+        &fluid.mass,
+        &fluid.density,
+    );
+    let (xi, vi) = (x[i], v[i]);
+    let mut l = Matrix::ZERO;
+    let mut s = Matrix::ZERO;
+    let mut add = |volume: Real, xji: Vector, vji: Vector, g: Vector| {
+        let vg = volume * g;
+        l += outer(vg, xji);
+        s += outer(vg, vji);
+    };
+    ctx.for_fluid(i, |j, _, g| {
+        add(m[j] / rho[j], -per.separation(xi, x[j]), v[j] - vi, g);
+    });
+    ctx.for_ghost(i, |gh, src, _, g| {
+        let image = if no_slip {
+            nb.ghosts.no_slip_image(gh, v[src])
+        } else {
+            nb.ghosts.mirror(gh, v[src])
+        };
+        add(
+            m[src] / rho[src],
+            -per.separation(xi, nb.ghosts.position[gh]),
+            image - vi,
+            g,
+        );
+    });
+    let (xb, vb, vol) = (
+        &ctx.boundary.position,
+        &ctx.boundary.velocity,
+        &ctx.boundary.volume,
+    );
+    ctx.for_boundary(i, |b, _, g| {
+        let vbi = if no_slip { vb[b] - vi } else { Vector::ZERO };
+        add(vol[b], -per.separation(xi, xb[b]), vbi, g);
+    });
+    let det = l.determinant();
+    if det.is_finite() && det > MIN_CORRECTION_DETERMINANT {
+        l.inverse() * s
+    } else {
+        s
+    }
+}
+
+/// The shear rate `sqrt(0.5 D:D)` of the strain-rate tensor `D = J + J^T`.
+#[inline]
+pub fn shear_rate_of(gradient: &Matrix) -> Real {
+    let d = *gradient + gradient.transpose();
+    let dd = d.x_axis.length_squared() + d.y_axis.length_squared() + d.z_axis.length_squared();
+    (0.5 * dd).sqrt()
+}
+
+/// Fills `out[i]` with the shear rate of every fluid particle (1/s), from the corrected velocity
+/// gradient of [`velocity_gradient`]. Parallel; each value depends only on its own particle's
+/// sums, so the result does not depend on the thread count.
+pub fn compute_shear_rates(
+    fluid: &FluidParticles,
+    ctx: &StepContext,
+    wall: WallFriction,
+    out: &mut [Real],
+) {
+    out.par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(chunk, rates)| {
+            for (k, rate) in rates.iter_mut().enumerate() {
+                let i = chunk * CHUNK + k;
+                *rate = shear_rate_of(&velocity_gradient(fluid, ctx, wall, i));
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simple_shear_has_its_rate() {
+        // u = g y: D has two entries g, sqrt(0.5 * 2 g^2) = g.
+        let g = 3.5;
+        let j = Matrix::from_cols(Vector::ZERO, Vector::new(g, 0.0, 0.0), Vector::ZERO);
+        // Either orientation of the gradient gives the same symmetric D.
+        assert!((shear_rate_of(&j) - g).abs() < 1e-12);
+        assert!((shear_rate_of(&j.transpose()) - g).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rigid_rotation_has_no_shear() {
+        let w = Vector::new(0.3, -1.2, 0.7);
+        // J = skew(w) is antisymmetric: D = 0.
+        let j = Matrix::from_cols(
+            Vector::new(0.0, w.z, -w.y),
+            Vector::new(-w.z, 0.0, w.x),
+            Vector::new(w.y, -w.x, 0.0),
+        );
+        assert!(shear_rate_of(&j) < 1e-15);
+    }
+
+    #[test]
+    fn uniaxial_extension_has_the_invariant_rate() {
+        // v = e (x, -y/2, -z/2): D = diag(2e, -e, -e), sqrt(0.5 (4 + 1 + 1) e^2) = sqrt(3) e.
+        let e = 0.8;
+        let j = Matrix::from_diagonal(Vector::new(e, -0.5 * e, -0.5 * e));
+        assert!((shear_rate_of(&j) - 3.0_f64.sqrt() as Real * e).abs() < 1e-12);
+    }
+}
