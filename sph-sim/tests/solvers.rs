@@ -5,6 +5,10 @@
 
 #![allow(clippy::needless_range_loop)] // parallel arrays of one particle set
 
+mod common;
+
+use common::{prepared, set_velocity};
+
 use sph_sim::scene::{PressureConfig, Scene};
 use sph_sim::{Material, Real, Simulation, Vector};
 use sph_solvers::{ArtificialViscosity, ExplicitViscosity, ViscositySolver, WallFriction};
@@ -28,19 +32,6 @@ fn periodic_cube() -> Scene {
         .expect("valid scene")
 }
 
-/// A simulation whose pipeline only searches neighbours, evaluates kernels and sums densities:
-/// one `step()` prepares the neighbourhood of the current positions without moving anything.
-fn prepared(scene: &Scene) -> Simulation {
-    let mut sim = Simulation::new(scene).expect("valid scene");
-    for name in sim.stage_names() {
-        if !matches!(name, "neighbors" | "kernel" | "density") {
-            sim.pipeline_mut().remove(name);
-        }
-    }
-    sim.step().expect("prepare");
-    sim
-}
-
 /// Calls `solver.add_acceleration` with accelerations zeroed first, returns them.
 fn viscous_acceleration(sim: &mut Simulation, solver: &mut dyn ViscositySolver) -> Vec<Vector> {
     let parts = sim.world_mut().parts();
@@ -53,13 +44,6 @@ fn viscous_acceleration(sim: &mut Simulation, solver: &mut dyn ViscositySolver) 
         .add_acceleration(parts.fluid, &parts.ctx)
         .expect("viscosity");
     parts.fluid.acceleration.clone()
-}
-
-fn set_velocity(sim: &mut Simulation, mut field: impl FnMut(Vector) -> Vector) {
-    let f = &mut sim.world_mut().fluid;
-    for i in 0..f.len() {
-        f.velocity[i] = field(f.position[i]);
-    }
 }
 
 /// Deterministic pseudo-random numbers in [-1, 1).

@@ -6,30 +6,15 @@
 
 #![allow(clippy::needless_range_loop)] // parallel arrays of one particle set
 
+mod common;
+
+use common::{prepared, set_velocity};
+
 use sph_kernels::math::Matrix;
 use sph_sim::scene::{Boundary, MovingFace, Scene};
 use sph_sim::{Material, Real, Simulation, Vector};
 use sph_solvers::WallFriction;
 use sph_solvers::strain_rate::{compute_shear_rates, shear_rate_of, velocity_gradient};
-
-/// A simulation whose pipeline only searches neighbours, evaluates kernels and sums densities.
-fn prepared(scene: &Scene) -> Simulation {
-    let mut sim = Simulation::new(scene).expect("valid scene");
-    for name in sim.stage_names() {
-        if !matches!(name, "neighbors" | "kernel" | "density") {
-            sim.pipeline_mut().remove(name);
-        }
-    }
-    sim.step().expect("prepare");
-    sim
-}
-
-fn set_velocity(sim: &mut Simulation, mut field: impl FnMut(Vector) -> Vector) {
-    let f = &mut sim.world_mut().fluid;
-    for i in 0..f.len() {
-        f.velocity[i] = field(f.position[i]);
-    }
-}
 
 fn shear_rates(sim: &mut Simulation) -> Vec<Real> {
     let n = sim.fluid().len();

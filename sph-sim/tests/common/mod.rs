@@ -1,0 +1,25 @@
+//! Helpers shared by the integration tests that call solvers on prepared particle sets.
+
+use sph_sim::scene::Scene;
+use sph_sim::{Simulation, Vector};
+
+/// A simulation whose pipeline only searches neighbours, evaluates kernels and sums densities:
+/// one `step()` prepares the neighbourhood of the current positions without moving anything.
+pub fn prepared(scene: &Scene) -> Simulation {
+    let mut sim = Simulation::new(scene).expect("valid scene");
+    for name in sim.stage_names() {
+        if !matches!(name, "neighbors" | "kernel" | "density") {
+            sim.pipeline_mut().remove(name);
+        }
+    }
+    sim.step().expect("prepare");
+    sim
+}
+
+/// Sets every fluid particle's velocity to `field(position)`.
+pub fn set_velocity(sim: &mut Simulation, mut field: impl FnMut(Vector) -> Vector) {
+    let f = &mut sim.world_mut().fluid;
+    for i in 0..f.len() {
+        f.velocity[i] = field(f.position[i]);
+    }
+}
