@@ -444,14 +444,22 @@ pub enum WallCondition {
     Slip,
 }
 
-/// Pair mean of the viscosity.
+/// Pair mean of the viscosity, for fluids whose viscosity varies from particle to particle.
+///
+/// Harmonic is the default, chosen by the channel flows of VALIDATION.md section 3: at 20
+/// particles across, the steady profile error of the Cross channel is 0.18% with it against
+/// 0.65% with the arithmetic mean, of the power-law channel (`n = 0.5`) 0.68% against 1.33%,
+/// of the Bingham channel 0.29% against 1.15%; only the thickening power law (`n = 1.5`) is
+/// slightly worse with it, 0.50% against 0.41%. Shear stress passes from layer to layer in
+/// series, and the viscosity of two layers in series is their harmonic mean. Both are equal
+/// where the viscosities are (a Newtonian fluid).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ViscosityMean {
-    /// Arithmetic.
-    #[default]
+    /// Arithmetic, `(nu_i + nu_j) / 2`.
     Arithmetic,
-    /// Harmonic.
+    /// Harmonic, `2 nu_i nu_j / (nu_i + nu_j)`.
+    #[default]
     Harmonic,
 }
 
@@ -496,7 +504,7 @@ impl Default for ViscosityConfig {
     fn default() -> Self {
         Self {
             wall: WallCondition::NoSlip,
-            mean: ViscosityMean::Arithmetic,
+            mean: ViscosityMean::Harmonic,
             cfl: default_viscous_cfl(),
             artificial: None,
         }

@@ -8,9 +8,9 @@
 //!   the profile `<= 3%`; the closed form of the unbounded law is printed beside it (the
 //!   bounds, which keep the viscosity finite on the centre line, change the centre-line speed by
 //!   the printed amount).
-//! - Cross across its transition (`K g_wall = 21`, about 0 on the centre line): profile and flow
-//!   rate within 2%, the shear rate of the rows next to the walls within 10% of the reference
-//!   shear rate at their height.
+//! - Cross and Carreau across their transition (`K g_wall` about 20, about 0 on the centre
+//!   line): profile and flow rate within 2%, the shear rate of the rows next to the walls within
+//!   10% of the reference shear rate at their height.
 //! - Bingham plastic (Herschel-Bulkley with `n = 1`, Papanastasiou regularisation): the plug
 //!   half-width from the simulated centre-line speed, `y0 = b - sqrt(2 nu_p u_max / F)`,
 //!   within 10% of the closed form `y0 = tau_y / F`, and the profile within 3% of the
@@ -23,7 +23,9 @@
 #![allow(clippy::needless_range_loop)] // parallel arrays of one particle set
 
 use sph_rheology::channel::{SteadyChannel, bingham_plug_half_width, power_law_velocity};
-use sph_rheology::{CrossConfig, HerschelBulkleyConfig, PowerLawConfig, RheologyConfig, Units};
+use sph_rheology::{
+    CarreauConfig, CrossConfig, HerschelBulkleyConfig, PowerLawConfig, RheologyConfig, Units,
+};
 use sph_sim::scene::{Boundary, PressureConfig, Scene};
 use sph_sim::{Material, Real, Simulation};
 
@@ -45,12 +47,29 @@ fn power_law(n: Real, viscosity_min: Real, viscosity_max: Real) -> RheologyConfi
     })
 }
 
+/// Time constant of the Carreau case (s): `K gamma_dot_wall` about 40.
+const CARREAU_K: Real = 1000.0;
+/// Time constant of the Cross case (s): `K gamma_dot_wall` about 21.
+const CROSS_K: Real = 300.0;
+
+fn carreau() -> RheologyConfig {
+    RheologyConfig::Carreau(CarreauConfig {
+        units: Units::Kinematic,
+        viscosity_zero: 1.0e-5,
+        viscosity_infinity: 1.0e-6,
+        k: CARREAU_K,
+        n: 0.5,
+        a: 2.0,
+        viscosity_max: None,
+    })
+}
+
 fn cross() -> RheologyConfig {
     RheologyConfig::Cross(CrossConfig {
         units: Units::Kinematic,
         viscosity_zero: 1.0e-5,
         viscosity_infinity: 1.0e-6,
-        k: 300.0,
+        k: CROSS_K,
         n: 1.0,
     })
 }
@@ -208,18 +227,21 @@ fn power_law_thickening_n_1_5_wcsph() {
 }
 
 fn check_cross(wcsph: bool) {
-    let rheology = cross();
+    check_transition("Cross", cross(), CROSS_K, wcsph);
+}
+
+fn check_transition(name: &str, rheology: RheologyConfig, k: Real, wcsph: bool) {
     let model = rheology.build(RHO).expect("model");
     let reference = SteadyChannel::new(model.as_ref(), B, F).expect("reference");
     println!(
-        "Cross: K g_wall = {:.1}, wall viscosity {:.3e} m^2/s",
-        300.0 * reference.wall_shear_rate(),
+        "{name}: K g_wall = {:.1}, wall viscosity {:.3e} m^2/s",
+        k * reference.wall_shear_rate(),
         model.viscosity(reference.wall_shear_rate())
     );
     for across in [20, 30] {
         let o = run(&rheology, across, wcsph, 2.0);
         println!(
-            "Cross, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; flow rate \
+            "{name}, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; flow rate \
              {:.4}, wall-row shear rate {:.4}",
             solver(wcsph),
             o.l2[0],
@@ -246,6 +268,16 @@ fn cross_across_its_transition_dfsph() {
 #[test]
 fn cross_across_its_transition_wcsph() {
     check_cross(true);
+}
+
+#[test]
+fn carreau_across_its_transition_dfsph() {
+    check_transition("Carreau", carreau(), CARREAU_K, false);
+}
+
+#[test]
+fn carreau_across_its_transition_wcsph() {
+    check_transition("Carreau", carreau(), CARREAU_K, true);
 }
 
 fn check_bingham(wcsph: bool) {

@@ -80,6 +80,8 @@ impl PairMean {
     fn of(self, a: Real, b: Real) -> Real {
         match self {
             PairMean::Arithmetic => 0.5 * (a + b),
+            // Equal viscosities (a Newtonian fluid) give exactly that viscosity.
+            PairMean::Harmonic if a == b => a,
             PairMean::Harmonic => {
                 let s = a + b;
                 if s > 0.0 { 2.0 * a * b / s } else { 0.0 }
@@ -145,11 +147,11 @@ pub struct ExplicitViscosity {
 
 impl ExplicitViscosity {
     /// Morris's operator as published (`C = 1`), Gershgorin's time-step bound (ratio 2),
-    /// arithmetic mean, `eta_factor = 0.01`, `cfl = 0.8`.
+    /// harmonic mean, `eta_factor = 0.01`, `cfl = 0.8`.
     pub fn new(wall: WallFriction) -> Self {
         Self {
             wall,
-            mean: PairMean::Arithmetic,
+            mean: PairMean::Harmonic,
             eta_factor: 0.01,
             normalization: Vector::ONE,
             eigenvalue_ratio: 2.0,
