@@ -143,6 +143,12 @@ impl ViscosityBounds {
         }
     }
 
+    /// The single viscosity of a law whose bounds coincide (a Newtonian limit), if they do.
+    #[inline]
+    pub fn constant_value(&self) -> Option<Real> {
+        (self.min == self.max).then_some(self.min)
+    }
+
     /// Whether `min <= nu <= max`.
     pub fn contains(&self, nu: Real) -> bool {
         self.min <= nu && nu <= self.max

@@ -143,13 +143,10 @@ impl ViscosityModel for CarreauModel {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
-        if let Some(nu) = self.constant {
-            return nu;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, self.constant) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         let f = (self.exponent * softplus(self.a * (self.ln_k + g.ln()))).exp();
         let nu = if f == 1.0 {
             self.viscosity_zero

@@ -105,13 +105,10 @@ impl ViscosityModel for Casson {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
-        if self.bounds.min == self.bounds.max {
-            return self.bounds.min;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, self.bounds.constant_value()) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         let s = self.sqrt_regularisation * g.sqrt();
         let root = self.sqrt_rest_yield * relaxation(s) + self.sqrt_plastic;
         self.bounds.clamp(root * root)

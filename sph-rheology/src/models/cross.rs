@@ -104,13 +104,10 @@ impl ViscosityModel for CrossModel {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
-        if let Some(nu) = self.constant {
-            return nu;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, self.constant) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         let s = logistic_weight(self.n * (self.ln_k + g.ln()));
         // The plateaus are returned as given; in between, the affine map of the weight is
         // monotone in it, and the clamp removes any overshoot of the last bit.

@@ -145,13 +145,10 @@ impl ViscosityModel for HerschelBulkley {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
-        if self.bounds.min == self.bounds.max {
-            return self.bounds.min;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, self.bounds.constant_value()) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         let yield_term = self.rest_yield_viscosity * relaxation(self.regularisation * g);
         let power_term = if self.n == 1.0 {
             self.consistency

@@ -89,13 +89,10 @@ impl ViscosityModel for PowerLaw {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
-        if self.bounds.min == self.bounds.max {
-            return self.bounds.min;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, self.bounds.constant_value()) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         self.bounds
             .clamp((self.ln_k + (self.n - 1.0) * g.ln()).exp())
     }

@@ -99,10 +99,10 @@ impl ViscosityModel for Tabulated {
     }
 
     fn viscosity(&self, shear_rate: Real) -> Real {
-        let g = shear_rate.abs();
-        if g.is_nan() {
-            return Real::NAN;
-        }
+        let g = match super::shear_rate_magnitude(shear_rate, None) {
+            Ok(g) => g,
+            Err(value) => return value,
+        };
         let (first, last) = (self.points[0], self.points[self.points.len() - 1]);
         if g <= first.0 {
             return first.1;
