@@ -581,6 +581,14 @@ impl Scene {
         Ok(scene)
     }
 
+    /// Checks every value that can be checked without sampling particles or reading mesh
+    /// files (the checks [`crate::SceneBuilder::build`] runs); `origin` names the source in
+    /// errors. [`crate::Simulation::new`] runs them too, then the checks that need the
+    /// particles (a block overlapping a wall, a block outside the domain).
+    pub fn validate(&self, origin: &str) -> Result<(), SceneError> {
+        crate::setup::validate(self, origin)
+    }
+
     /// The scene as pretty JSON (the fully resolved scene, runnable again as is).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a scene always serialises")

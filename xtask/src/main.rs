@@ -4,6 +4,8 @@
 //!   and with the same flags.
 //! - `cargo xtask bench`: builds `sph` with `--release`, runs `sph bench --json` and prints a
 //!   readable report.
+//! - `cargo xtask export-scenes`: writes every built-in scene to `scenes/<name>.json`, as
+//!   `sph scene NAME` prints it (a test of `sph-sim` checks that the files stay equal).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
@@ -44,6 +46,9 @@ enum Task {
         #[arg(long, value_name = "FLUID", default_value = "inviscid")]
         fluid: String,
     },
+    /// Write every built-in scene to scenes/<name>.json (as `sph scene NAME` prints it) and
+    /// remove the JSON files there that are no built-in scene.
+    ExportScenes,
 }
 
 /// One CI check: a name, the cargo arguments and extra environment variables.
@@ -266,6 +271,62 @@ fn print_report(v: &serde_json::Value) -> Result<()> {
     Ok(())
 }
 
+/// The folder of the exported built-in scenes.
+const SCENES_DIR: &str = "scenes";
+
+/// The file of each built-in scene in the scenes folder and its text: the JSON of
+/// `sph scene NAME`, with a final newline.
+fn scene_files() -> Result<Vec<(String, String)>> {
+    sph_sim::scenes::BUILTIN
+        .iter()
+        .map(|(name, _)| {
+            let scene = sph_sim::scenes::builtin(name)
+                .with_context(|| format!("built-in scene `{name}` is listed but not defined"))?;
+            Ok((format!("{name}.json"), format!("{}\n", scene.to_json())))
+        })
+        .collect()
+}
+
+/// `path` relative to the workspace root where it lies below it.
+fn shown_path(path: &Path) -> String {
+    let root = root();
+    path.strip_prefix(&root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
+/// Writes the built-in scenes into `dir` and removes the other `.json` files there.
+fn export_scenes(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let files = scene_files()?;
+    for (file, text) in &files {
+        let path = dir.join(file);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        println!("wrote {}", shown_path(&path));
+    }
+    let entries =
+        std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
+    for entry in entries {
+        let path = entry
+            .with_context(|| format!("cannot list {}", dir.display()))?
+            .path();
+        let stale = path.extension().is_some_and(|e| e == "json")
+            && !files
+                .iter()
+                .any(|(file, _)| path.file_name().is_some_and(|n| n == file.as_str()));
+        if stale {
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove {}", path.display()))?;
+            println!(
+                "removed {} (no built-in scene of that name)",
+                shown_path(&path)
+            );
+        }
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.task {
@@ -277,6 +338,7 @@ fn main() -> ExitCode {
             json,
             fluid,
         } => bench(threads, steps, warmup, &fluid, json),
+        Task::ExportScenes => export_scenes(&root().join(SCENES_DIR)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -324,6 +386,23 @@ mod tests {
                 v.join(" ")
             );
         }
+    }
+
+    #[test]
+    fn export_writes_every_builtin_scene_and_removes_stale_files() {
+        let dir = std::env::temp_dir().join(format!("xtask-scenes-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("retired-scene.json"), "{}").unwrap();
+        std::fs::write(dir.join("notes.txt"), "kept").unwrap();
+        export_scenes(&dir).unwrap();
+        for (name, _) in sph_sim::scenes::BUILTIN {
+            let text = std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap();
+            let scene = sph_sim::Scene::from_json_str(&text, name).unwrap();
+            assert_eq!(Some(scene), sph_sim::scenes::builtin(name), "{name}");
+        }
+        assert!(!dir.join("retired-scene.json").exists());
+        assert!(dir.join("notes.txt").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
