@@ -201,12 +201,20 @@ fn parse(v: &Value) -> Result<Scene, String> {
     serde_json::from_value::<Scene>(v.clone()).map_err(|e| e.to_string())
 }
 
+/// What the examples hold of one field.
+#[derive(Default)]
+struct Seen {
+    /// The field's values in the examples' resolved form (empty when no example sets it).
+    values: Vec<Value>,
+    /// The first place it occurs: the example's index and the path to the value.
+    first: Option<(usize, Vec<Seg>)>,
+}
+
 /// Everything the examples show of the format, and what serde says about each object in them.
 #[derive(Default)]
 struct Walk {
-    /// Every field serde knows at every object met, with the examples' canonical values of it
-    /// (empty when no example sets it) and the first place it occurs.
-    fields: BTreeMap<Key, (Vec<Value>, Option<(usize, Vec<Seg>)>)>,
+    /// Every field serde knows at every object met.
+    fields: BTreeMap<Key, Seen>,
     /// The variants of each tag and string enum, as serde lists them.
     variants: BTreeMap<Key, BTreeSet<String>>,
     /// The tag values the examples use.
@@ -223,8 +231,14 @@ impl Walk {
         pointer: &[Seg],
         when: Option<(String, String)>,
     ) {
-        let object = at_mut(&mut root.clone(), pointer).clone();
-        let object = object.as_object().expect("an object");
+        let object = pointer
+            .iter()
+            .fold(root, |v, seg| match seg {
+                Seg::Key(k) => &v[k.as_str()],
+                Seg::Index(i) => &v[*i],
+            })
+            .as_object()
+            .expect("an object");
         let prefix = |name: &str| {
             if path.is_empty() {
                 name.to_string()
@@ -282,8 +296,8 @@ impl Walk {
             };
             let mut field_pointer = pointer.to_vec();
             field_pointer.push(Seg::Key(name.clone()));
-            entry.0.push(value.clone());
-            entry.1.get_or_insert((example, field_pointer.clone()));
+            entry.values.push(value.clone());
+            entry.first.get_or_insert((example, field_pointer.clone()));
             match value {
                 Value::Object(_) => {
                     self.object(example, root, &field_path, &field_pointer, key.1.clone())
@@ -407,6 +421,24 @@ struct Checked {
     problems: Vec<String>,
 }
 
+impl Checked {
+    /// Each documented key that an example holds, with its row, the example and the path to the
+    /// key's first value there.
+    fn placed(&self) -> Vec<(&Row, Key, &Value, &[Seg])> {
+        let mut placed = Vec::new();
+        for row in &self.rows {
+            for key in row.keys() {
+                if let Some((example, pointer)) =
+                    self.walk.fields.get(&key).and_then(|s| s.first.as_ref())
+                {
+                    placed.push((row, key, &self.examples[*example], pointer.as_slice()));
+                }
+            }
+        }
+        placed
+    }
+}
+
 /// Parses the document and walks its examples.
 fn checked(doc: &str) -> Checked {
     let rows = rows(doc);
@@ -440,14 +472,6 @@ fn checked(doc: &str) -> Checked {
     }
 }
 
-fn assert_none(what: &str, problems: Vec<String>) {
-    assert!(
-        problems.is_empty(),
-        "docs/scene-format.md: {what}:\n  {}",
-        problems.join("\n  ")
-    );
-}
-
 fn field_problems(doc: &str) -> Vec<String> {
     let Checked {
         rows,
@@ -468,14 +492,14 @@ fn field_problems(doc: &str) -> Vec<String> {
             }
         }
     }
-    for (key, (values, _)) in &walk.fields {
+    for (key, seen) in &walk.fields {
         if !documented.contains_key(key) {
             problems.push(format!(
                 "{} is a field of the format but not documented",
                 show(key)
             ));
         }
-        if values.is_empty() {
+        if seen.values.is_empty() {
             problems.push(format!(
                 "{} appears in no example (the full example should show every field)",
                 show(key)
@@ -546,10 +570,10 @@ fn type_problems(doc: &str) -> Vec<String> {
             }
         };
         for key in row.keys() {
-            let Some((values, _)) = walk.fields.get(&key) else {
+            let Some(seen) = walk.fields.get(&key) else {
                 continue;
             };
-            for v in values.iter().filter(|v| !matches(&ty, v)) {
+            for v in seen.values.iter().filter(|v| !matches(&ty, v)) {
                 problems.push(format!(
                     "line {}: {} is documented as `{}`, the code writes {v}",
                     row.line,
@@ -563,84 +587,68 @@ fn type_problems(doc: &str) -> Vec<String> {
 }
 
 fn default_problems(doc: &str) -> Vec<String> {
-    let Checked {
-        rows,
-        examples,
-        walk,
-        ..
-    } = checked(doc);
+    let checked = checked(doc);
     let mut problems = Vec::new();
-    for row in &rows {
-        for key in row.keys() {
-            let Some((_, Some((example, pointer)))) = walk.fields.get(&key) else {
-                continue;
-            };
-            let root = &examples[*example];
-            let (parent, name) = (&pointer[..pointer.len() - 1], row.name());
-            let without = parse(&edited(root, parent, |o| {
-                o.remove(name);
-            }));
-            if row.default == "required" {
-                match without {
-                    Err(e) if e.contains(&format!("missing field `{name}`")) => {}
-                    other => problems.push(format!(
-                        "line {}: {} is documented as required, but a scene without it gives {:?}",
-                        row.line,
-                        show(&key),
-                        other.map(|_| "a scene")
-                    )),
-                }
-                continue;
-            }
-            let literal = if row.default.starts_with("unset") {
-                Value::Null
-            } else {
-                match first_code(&row.default).map(serde_json::from_str::<Value>) {
-                    Some(Ok(v)) => v,
-                    _ => {
-                        problems.push(format!(
-                            "line {}: the default of {} must be `required`, `unset ...` or a \
-                             JSON value in backticks",
-                            row.line,
-                            show(&key)
-                        ));
-                        continue;
-                    }
-                }
-            };
-            let with = parse(&edited(root, parent, |o| {
-                o.insert(name.to_string(), literal.clone());
-            }));
-            match (with, without) {
-                (Ok(a), Ok(b)) if a == b => {}
-                (Ok(_), Ok(_)) => problems.push(format!(
-                    "line {}: {} defaults to something else than {literal}",
-                    row.line,
-                    show(&key)
-                )),
-                (with, without) => problems.push(format!(
-                    "line {}: {}: with the documented default {:?}, without the field {:?}",
+    for (row, key, root, pointer) in checked.placed() {
+        let (parent, name) = (&pointer[..pointer.len() - 1], row.name());
+        let without = parse(&edited(root, parent, |o| {
+            o.remove(name);
+        }));
+        if row.default == "required" {
+            match without {
+                Err(e) if e.contains(&format!("missing field `{name}`")) => {}
+                other => problems.push(format!(
+                    "line {}: {} is documented as required, but a scene without it gives {:?}",
                     row.line,
                     show(&key),
-                    with.err(),
-                    without.err()
+                    other.map(|_| "a scene")
                 )),
             }
+            continue;
+        }
+        let literal = if row.default.starts_with("unset") {
+            Value::Null
+        } else {
+            match first_code(&row.default).map(serde_json::from_str::<Value>) {
+                Some(Ok(v)) => v,
+                _ => {
+                    problems.push(format!(
+                        "line {}: the default of {} must be `required`, `unset ...` or a \
+                         JSON value in backticks",
+                        row.line,
+                        show(&key)
+                    ));
+                    continue;
+                }
+            }
+        };
+        let with = parse(&edited(root, parent, |o| {
+            o.insert(name.to_string(), literal.clone());
+        }));
+        match (with, without) {
+            (Ok(a), Ok(b)) if a == b => {}
+            (Ok(_), Ok(_)) => problems.push(format!(
+                "line {}: {} defaults to something else than {literal}",
+                row.line,
+                show(&key)
+            )),
+            (with, without) => problems.push(format!(
+                "line {}: {}: with the documented default {:?}, without the field {:?}",
+                row.line,
+                show(&key),
+                with.err(),
+                without.err()
+            )),
         }
     }
     problems
 }
 
 fn range_problems(doc: &str) -> Vec<String> {
-    let Checked {
-        rows,
-        examples,
-        walk,
-        ..
-    } = checked(doc);
+    let checked = checked(doc);
     let mut problems = Vec::new();
     let mut ranges = 0;
-    for row in &rows {
+    for (row, key, root, pointer) in checked.placed() {
         let integer = row.ty == "integer";
         if !(integer || row.ty == "number") {
             continue;
@@ -648,44 +656,39 @@ fn range_problems(doc: &str) -> Vec<String> {
         let Some(values) = first_code(&row.allowed).and_then(|r| outside(r, integer)) else {
             continue;
         };
-        for key in row.keys() {
-            let Some((_, Some((example, pointer)))) = walk.fields.get(&key) else {
-                continue;
+        ranges += 1;
+        let field = concrete(pointer);
+        for &x in &values {
+            let bad = if integer {
+                serde_json::json!(x as i64)
+            } else {
+                serde_json::json!(x)
             };
-            ranges += 1;
-            let field = concrete(pointer);
-            for &x in &values {
-                let bad = if integer {
-                    serde_json::json!(x as i64)
-                } else {
-                    serde_json::json!(x)
-                };
-                let mut v = examples[*example].clone();
-                *at_mut(&mut v, pointer) = bad.clone();
-                let scene = match parse(&v) {
-                    Ok(scene) => scene,
-                    Err(e) => {
-                        problems.push(format!(
-                            "line {}: {} = {bad} does not even parse: {e}",
-                            row.line,
-                            show(&key)
-                        ));
-                        continue;
-                    }
-                };
-                match scene.validate("test") {
-                    Err(e)
-                        if e.path == field
-                            || (field.starts_with(&format!("{}.", e.path))
-                                && e.reason.contains(&format!("field `{}`", row.name()))) => {}
-                    other => problems.push(format!(
-                        "line {}: {} = {bad} lies outside `{}` but validation gives {:?}",
+            let mut v = root.clone();
+            *at_mut(&mut v, pointer) = bad.clone();
+            let scene = match parse(&v) {
+                Ok(scene) => scene,
+                Err(e) => {
+                    problems.push(format!(
+                        "line {}: {} = {bad} does not even parse: {e}",
                         row.line,
-                        show(&key),
-                        first_code(&row.allowed).unwrap_or_default(),
-                        other.map_err(|e| e.to_string())
-                    )),
+                        show(&key)
+                    ));
+                    continue;
                 }
+            };
+            match scene.validate("test") {
+                Err(e)
+                    if e.path == field
+                        || (field.starts_with(&format!("{}.", e.path))
+                            && e.reason.contains(&format!("field `{}`", row.name()))) => {}
+                other => problems.push(format!(
+                    "line {}: {} = {bad} lies outside `{}` but validation gives {:?}",
+                    row.line,
+                    show(&key),
+                    first_code(&row.allowed).unwrap_or_default(),
+                    other.map_err(|e| e.to_string())
+                )),
             }
         }
     }
@@ -693,29 +696,30 @@ fn range_problems(doc: &str) -> Vec<String> {
     problems
 }
 
-#[test]
-fn every_field_is_documented_and_every_documented_field_exists() {
-    assert_none("fields", field_problems(&read_doc()));
-}
+/// A check of the document: the problems it finds.
+type DocCheck = fn(&str) -> Vec<String>;
+
+/// The checks of the document, by what they check.
+const CHECKS: [(&str, DocCheck); 5] = [
+    ("fields", field_problems),
+    ("tags and enumerations", enum_problems),
+    ("types", type_problems),
+    ("defaults", default_problems),
+    ("ranges", range_problems),
+];
 
 #[test]
-fn every_tag_and_enum_value_is_documented_and_shown() {
-    assert_none("tags and enumerations", enum_problems(&read_doc()));
-}
-
-#[test]
-fn documented_types_match_the_values() {
-    assert_none("types", type_problems(&read_doc()));
-}
-
-#[test]
-fn documented_defaults_are_the_code_defaults() {
-    assert_none("defaults", default_problems(&read_doc()));
-}
-
-#[test]
-fn documented_ranges_are_enforced_by_validation() {
-    assert_none("ranges", range_problems(&read_doc()));
+fn the_document_matches_the_code() {
+    let doc = read_doc();
+    let problems: Vec<String> = CHECKS
+        .iter()
+        .flat_map(|(what, check)| check(&doc).into_iter().map(move |p| format!("{what}: {p}")))
+        .collect();
+    assert!(
+        problems.is_empty(),
+        "docs/scene-format.md differs from the code:\n  {}",
+        problems.join("\n  ")
+    );
 }
 
 #[test]

@@ -46,7 +46,7 @@ enum Task {
         #[arg(long, value_name = "FLUID", default_value = "inviscid")]
         fluid: String,
     },
-    /// Write every built-in scene to scenes/<name>.json (as `sph scene NAME` prints it) and
+    /// Write every built-in scene to scenes/NAME.json (as `sph scene NAME` prints it) and
     /// remove the JSON files there that are no built-in scene.
     ExportScenes,
 }
