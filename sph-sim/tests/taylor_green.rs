@@ -1,0 +1,145 @@
+//! VALIDATION.md section 5: the decaying Taylor-Green vortex, viscosity without walls.
+//!
+//! A fully periodic cell of side `L` in x and y, six spacings thick in z, starts with
+//! `u = -U cos(2 pi x/L) sin(2 pi y/L)`, `v = U sin(2 pi x/L) cos(2 pi y/L)`, whose largest
+//! speed decays as `exp(-8 pi^2 nu t / L^2)`. The measured amplitude is the least-squares fit
+//! of the particles' velocities to the vortex's shape at their current positions (the largest
+//! speed of the fitted field): the largest speed of single particles depends on where
+//! particles happen to sit relative to the vortex's maxima, which moves it by a few percent
+//! as they travel. The decay rate, the slope of its logarithm over one decay time after a
+//! tenth of it, must be within 2% of the exact one.
+//!
+//! Validated: `Re = U L / nu = 10`, with the support radius at 3 spacings, for DFSPH and
+//! WCSPH, at two or three resolutions, with the observed order. Not validated, and stated in
+//! docs/VALIDATION.md and ARCHITECTURE.md ("Known limitations"): the default support of 2
+//! spacings (+18.6% at 20 per period) and `Re = 100` (unstable). Both come from the lattice
+//! deforming in the vortex's straining flow.
+
+use sph_sim::analytic::{taylor_green_decay_rate, taylor_green_velocity};
+use sph_sim::scene::{PressureConfig, Scene};
+use sph_sim::{Material, Observer, Real, SimError, Simulation, StepStats, Vector};
+
+/// Side of the periodic cell (m).
+const L: Real = 1.0e-3;
+/// Kinematic viscosity (m^2/s).
+const NU: Real = 1.0e-6;
+/// Support radius in particle spacings.
+const SUPPORT: Real = 3.0;
+
+/// The cell at `n` particles per period, and its amplitude `U`.
+fn cell(n: usize, reynolds: Real, wcsph: bool) -> (Scene, Real) {
+    let dx = L / n as Real;
+    // The periodic z length must hold twice the support.
+    let thickness = 2.0 * SUPPORT * dx;
+    let u0 = reynolds * NU / L;
+    let mut scene = Scene::builder("taylor-green")
+        .particle_radius(0.5 * dx)
+        .kernel(sph_kernels::KernelChoice::WendlandC2, SUPPORT)
+        .gravity([0.0; 3])
+        .periodic([0.0; 3], [L, L, thickness], [true, true, true])
+        .material(Material::newtonian("water", 1000.0, NU))
+        .fluid_box("water", [0.0; 3], [L, L, thickness])
+        .end_time(1.0)
+        .max_speed(100.0 * u0)
+        .build()
+        .expect("valid scene");
+    if wcsph {
+        scene.pressure = PressureConfig::wcsph(10.0 * u0);
+    }
+    (scene, u0)
+}
+
+/// The amplitude of the vortex that fits the particles' velocities best (m/s).
+fn fitted_amplitude(sim: &Simulation) -> Real {
+    let f = sim.fluid();
+    let (mut num, mut den) = (0.0, 0.0);
+    for (x, v) in f.position.iter().zip(&f.velocity) {
+        let [u, w, _] = taylor_green_velocity(x.x, x.y, 0.0, L, 1.0, NU);
+        num += v.x * u + v.y * w;
+        den += u * u + w * w;
+    }
+    num / den
+}
+
+/// The measured decay rate over one decay time, and the exact one (1/s).
+fn decay_rate(n: usize, reynolds: Real, wcsph: bool) -> (Real, Real) {
+    let (scene, u0) = cell(n, reynolds, wcsph);
+    let mut sim = Simulation::new(&scene).expect("valid scene");
+    {
+        let f = &mut sim.world_mut().fluid;
+        for i in 0..f.len() {
+            let [u, v, w] = taylor_green_velocity(f.position[i].x, f.position[i].y, 0.0, L, u0, NU);
+            f.velocity[i] = Vector::new(u, v, w);
+        }
+    }
+    let exact = taylor_green_decay_rate(L, NU);
+    let tau = 1.0 / exact;
+    // Sampled after every step (the scene's frames are longer than the run).
+    struct Samples {
+        from: Real,
+        points: Vec<(Real, Real)>,
+    }
+    impl Observer for Samples {
+        fn on_step(&mut self, sim: &Simulation, _: &StepStats) -> Result<(), SimError> {
+            if sim.time() >= self.from {
+                self.points.push((sim.time(), fitted_amplitude(sim).ln()));
+            }
+            Ok(())
+        }
+    }
+    let mut observer = Samples {
+        from: 0.1 * tau,
+        points: Vec::new(),
+    };
+    sim.run(tau, &mut observer).expect("stable");
+    let samples = observer.points;
+    assert!(samples.len() >= 10, "only {} samples", samples.len());
+    // Least-squares slope of ln(amplitude) against t.
+    let k = samples.len() as Real;
+    let (st, sl) = samples
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(t, l)| (a + t, b + l));
+    let (mt, ml) = (st / k, sl / k);
+    let (num, den) = samples.iter().fold((0.0, 0.0), |(a, b), &(t, l)| {
+        (a + (t - mt) * (l - ml), b + (t - mt) * (t - mt))
+    });
+    (-num / den, exact)
+}
+
+/// Asserts the decay rate at each resolution within 2%, and the error falling with resolution.
+fn check(reynolds: Real, wcsph: bool, resolutions: &[usize]) {
+    let solver = if wcsph { "WCSPH" } else { "DFSPH" };
+    let mut errors = Vec::new();
+    for &n in resolutions {
+        let (rate, exact) = decay_rate(n, reynolds, wcsph);
+        let error = rate / exact - 1.0;
+        println!(
+            "Taylor-Green Re = {reynolds} {solver} {n} per period: decay rate {rate:.3} 1/s, \
+             exact {exact:.3} 1/s, error {:.2}%",
+            100.0 * error
+        );
+        assert!(
+            error.abs() <= 0.02,
+            "decay rate error {error} at {n} per period"
+        );
+        errors.push((n, error.abs()));
+    }
+    for pair in errors.windows(2) {
+        let ((n0, e0), (n1, e1)) = (pair[0], pair[1]);
+        println!(
+            "Taylor-Green Re = {reynolds} {solver}: observed order {:.2} from {n0} to {n1}",
+            (e0 / e1).ln() / (n1 as Real / n0 as Real).ln()
+        );
+        assert!(e1 < e0, "the error does not fall: {errors:?}");
+    }
+}
+
+#[test]
+fn taylor_green_re10_dfsph() {
+    check(10.0, false, &[20, 30, 40]);
+}
+
+#[test]
+fn taylor_green_re10_wcsph() {
+    check(10.0, true, &[30, 40]);
+}
