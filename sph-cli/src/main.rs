@@ -1,9 +1,12 @@
 //! `sph`: run SPH fluid scenes (JSON files or built-in ones), write PLY frames and per-step
-//! statistics, list and print the built-in scenes, and benchmark the DFSPH step.
+//! statistics, list and print the built-in scenes, benchmark the DFSPH step, and draw runs as
+//! PNG pictures and plots.
 
 mod bench;
 mod format;
 mod load;
+mod preview;
+mod render;
 mod report;
 mod run;
 
@@ -39,6 +42,10 @@ enum Command {
     },
     /// Time DFSPH steps of the built-in bench-dam-break scene (writes no files).
     Bench(bench::BenchArgs),
+    /// Draw the frames of a run to PNG: shaded particles coloured by a field, or a contact sheet.
+    Render(render::RenderArgs),
+    /// Draw stats.csv of a run to PNG line plots (OUT/plots).
+    Plot(render::PlotArgs),
 }
 
 /// Pressure solvers selectable on the command line.
@@ -148,6 +155,8 @@ fn dispatch(cli: Cli) -> Result<()> {
             init_threads(args.threads)?;
             bench::run(&args)
         }
+        Command::Render(args) => render::render(&args),
+        Command::Plot(args) => render::plot(&args),
     }
 }
 

@@ -43,6 +43,10 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_frames: bool,
 
+    /// Redraw OUT/preview.png (particles coloured by speed) at every frame.
+    #[arg(long)]
+    pub preview: bool,
+
     /// No progress bar and no report: only errors and the final one-line result.
     #[arg(short, long, conflicts_with = "verbose")]
     pub quiet: bool,
@@ -116,6 +120,7 @@ struct Progress {
     steps: u64,
     stages: Vec<StageTime>,
     last_time: f64,
+    preview: Option<crate::preview::Preview>,
 }
 
 /// Progress bar positions are simulated microseconds.
@@ -148,6 +153,7 @@ impl Progress {
             steps: 0,
             stages: Vec::new(),
             last_time: 0.0,
+            preview: None,
         };
         progress.draw(0.0);
         progress
@@ -194,7 +200,11 @@ impl Observer for Progress {
     }
 
     fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
-        self.recorder.on_frame(sim, frame)
+        self.recorder.on_frame(sim, frame)?;
+        match &mut self.preview {
+            Some(preview) => preview.update(sim),
+            None => Ok(()),
+        }
     }
 }
 
@@ -246,6 +256,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     }
     let end_time = scene.end_time;
     let mut progress = Progress::new(recorder, crate::real(end_time), !args.quiet);
+    progress.preview = args.preview.then(|| crate::preview::Preview::new(&out));
     let result = sim.run(end_time, &mut progress);
     progress.clear();
     let frames = progress.recorder.frames_written();
