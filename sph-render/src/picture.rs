@@ -17,7 +17,7 @@ pub const CAPTION: u32 = 20;
 /// The smallest picture that leaves room for the panel and the caption.
 pub const MIN_SIZE: (u32, u32) = (BAR_PANEL + 96, CAPTION + 80);
 /// The largest width or height accepted.
-pub const MAX_SIZE: u32 = 16384;
+pub const MAX_SIZE: u32 = 8192;
 
 /// Light direction (towards the light) in screen coordinates: right, up, towards the viewer.
 const LIGHT: [f64; 3] = [-0.40, 0.50, 0.768_114_574_786_860_8];
@@ -188,6 +188,19 @@ pub fn draw_color_bar(image: &mut Image, left: i64, top: i64, height: i64, style
     }
 }
 
+/// Writes `caption` at the top left and draws the colour bar panel of `style` from
+/// `panel_left` to the right edge: what every picture of particles has around them.
+pub fn draw_caption_and_bar(image: &mut Image, caption: &str, panel_left: u32, style: &Style) {
+    image.text(6, 6, caption, 1, TEXT);
+    draw_color_bar(
+        image,
+        i64::from(panel_left),
+        0,
+        i64::from(style.height),
+        style,
+    );
+}
+
 /// A whole picture: particles, colour bar panel, and `caption` (the time) at the top left.
 pub fn render_frame(particles: &Particles<'_>, style: &Style, caption: &str) -> Image {
     let mut image = Image::new(style.width, style.height, BACKGROUND);
@@ -201,13 +214,6 @@ pub fn render_frame(particles: &Particles<'_>, style: &Style, caption: &str) -> 
         particles,
         &style.scale,
     );
-    image.text(6, 6, caption, 1, TEXT);
-    draw_color_bar(
-        &mut image,
-        i64::from(view_w),
-        0,
-        i64::from(style.height),
-        style,
-    );
+    draw_caption_and_bar(&mut image, caption, view_w, style);
     image
 }

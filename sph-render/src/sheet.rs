@@ -4,7 +4,7 @@
 use crate::camera::Camera;
 use crate::image::{GLYPH_SIZE, Image};
 use crate::picture::{
-    BACKGROUND, BAR_PANEL, CAPTION, Particles, Style, TEXT, draw_color_bar, draw_particles,
+    BACKGROUND, BAR_PANEL, CAPTION, Particles, Style, TEXT, draw_caption_and_bar, draw_particles,
 };
 
 /// Columns and rows of a sheet of `n` tiles: as square a grid as fits.
@@ -46,14 +46,7 @@ pub fn render_sheet(tiles: &[(Particles<'_>, String)], style: &Style, title: &st
             [70, 72, 80],
         );
     }
-    image.text(6, 6, title, 1, TEXT);
-    draw_color_bar(
-        &mut image,
-        i64::from(grid_w),
-        0,
-        i64::from(style.height),
-        style,
-    );
+    draw_caption_and_bar(&mut image, title, grid_w, style);
     image
 }
 

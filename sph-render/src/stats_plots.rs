@@ -44,8 +44,46 @@ fn per_material(table: &Table, prefix: &str) -> Vec<Series> {
         .collect()
 }
 
+/// Plots of fixed columns: file, title, and per series its column, legend name and the
+/// factor its values are multiplied by.
+type FixedPlot = (
+    &'static str,
+    &'static str,
+    &'static [(&'static str, &'static str, f64)],
+);
+
+const FIXED_PLOTS: [FixedPlot; 5] = [
+    (
+        "density_error.png",
+        "density error (%)",
+        &[
+            ("mean_density_error", "mean", 100.0),
+            ("max_density_error", "max", 100.0),
+        ],
+    ),
+    (
+        "iterations.png",
+        "solver iterations per step",
+        &[
+            ("pressure_iterations", "pressure", 1.0),
+            ("divergence_iterations", "divergence", 1.0),
+        ],
+    ),
+    (
+        "kinetic_energy.png",
+        "kinetic energy (J)",
+        &[("kinetic_energy", "kinetic energy", 1.0)],
+    ),
+    (
+        "max_speed.png",
+        "largest particle speed (m/s)",
+        &[("max_speed", "max speed", 1.0)],
+    ),
+    ("dt.png", "time step (s)", &[("dt", "dt", 1.0)]),
+];
+
 fn specs(table: &Table) -> Vec<PlotSpec> {
-    vec![
+    let mut specs = vec![
         PlotSpec {
             file: "viscosity.png",
             title: "mean viscosity per material (m^2/s)",
@@ -56,44 +94,13 @@ fn specs(table: &Table) -> Vec<PlotSpec> {
             title: "mean shear rate per material (1/s)",
             series: per_material(table, "mean_shear_rate_"),
         },
-        PlotSpec {
-            file: "density_error.png",
-            title: "density error (%)",
-            series: fixed(
-                table,
-                &[
-                    ("mean_density_error", "mean", 100.0),
-                    ("max_density_error", "max", 100.0),
-                ],
-            ),
-        },
-        PlotSpec {
-            file: "iterations.png",
-            title: "solver iterations per step",
-            series: fixed(
-                table,
-                &[
-                    ("pressure_iterations", "pressure", 1.0),
-                    ("divergence_iterations", "divergence", 1.0),
-                ],
-            ),
-        },
-        PlotSpec {
-            file: "kinetic_energy.png",
-            title: "kinetic energy (J)",
-            series: fixed(table, &[("kinetic_energy", "kinetic energy", 1.0)]),
-        },
-        PlotSpec {
-            file: "max_speed.png",
-            title: "largest particle speed (m/s)",
-            series: fixed(table, &[("max_speed", "max speed", 1.0)]),
-        },
-        PlotSpec {
-            file: "dt.png",
-            title: "time step (s)",
-            series: fixed(table, &[("dt", "dt", 1.0)]),
-        },
-    ]
+    ];
+    specs.extend(FIXED_PLOTS.iter().map(|&(file, title, columns)| PlotSpec {
+        file,
+        title,
+        series: fixed(table, columns),
+    }));
+    specs
 }
 
 /// Draws the plots of `run_dir/stats.csv` into `dir` (created if needed), one PNG per

@@ -8,25 +8,11 @@ use sph_render::{PLOT_BACKGROUND, RenderError, plot_stats};
 /// A stats.csv of 50 steps with the columns `sph run` writes, and per-material columns for
 /// `materials`.
 fn write_stats(dir: &std::path::Path, materials: &[&str]) {
-    let mut header = vec![
-        "step",
-        "time",
-        "dt",
-        "pressure_iterations",
-        "divergence_iterations",
-        "mean_density_error",
-        "max_density_error",
-        "max_speed",
-        "kinetic_energy",
-        "position_corrections",
-        "wall_seconds",
-        "boundary_force_x",
-        "boundary_force_y",
-        "boundary_force_z",
-    ]
-    .into_iter()
-    .map(str::to_string)
-    .collect::<Vec<_>>();
+    // The fixed columns of `sph run`'s stats.csv, in its order.
+    let fixed = "step,time,dt,pressure_iterations,divergence_iterations,mean_density_error,\
+                 max_density_error,max_speed,kinetic_energy,position_corrections,wall_seconds,\
+                 boundary_force_x,boundary_force_y,boundary_force_z";
+    let mut header: Vec<String> = fixed.split(',').map(str::to_string).collect();
     for m in materials {
         header.push(format!("mean_viscosity_{m}"));
         header.push(format!("mean_shear_rate_{m}"));
