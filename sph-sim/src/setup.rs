@@ -24,8 +24,20 @@ pub(crate) fn v(a: Vec3) -> Vector {
     Vector::new(a[0], a[1], a[2])
 }
 
+/// Most particle spacings a scene's box, ball or obstacle may span along one axis. A million
+/// spacings is a trillion particles per filled cube face and beyond the 2^21 cells per axis of
+/// the neighbour grid (cell = support radius); larger geometry is a typing error, and sampling
+/// or gridding it would not end.
+pub(crate) const MAX_EXTENT_SPACINGS: Real = 1.0e6;
+
+/// Farthest a coordinate may lie from the origin, in particle spacings: further out, positions
+/// lose the precision of the spacing and the grid's integer cell coordinates overflow.
+pub(crate) const MAX_COORDINATE_SPACINGS: Real = 1.0e9;
+
 struct Check<'a> {
     origin: &'a str,
+    /// Particle spacing `2r`, the yardstick of geometry checks.
+    spacing: Real,
 }
 
 impl Check<'_> {
@@ -64,17 +76,61 @@ impl Check<'_> {
         }
     }
 
-    fn ordered(&self, path: &str, min: Vec3, max: Vec3) -> Result<(), SceneError> {
-        self.finite3(&format!("{path}.min"), min)?;
-        self.finite3(&format!("{path}.max"), max)?;
-        if (0..3).all(|k| min[k] < max[k]) {
+    /// A point within reach: finite and within [`MAX_COORDINATE_SPACINGS`] of the origin.
+    fn point(&self, path: &str, a: Vec3) -> Result<(), SceneError> {
+        self.finite3(path, a)?;
+        let reach = MAX_COORDINATE_SPACINGS * self.spacing;
+        match a.iter().position(|c| c.abs() > reach) {
+            None => Ok(()),
+            Some(k) => Err(self.err(
+                path,
+                format!(
+                    "component {k} ({}) lies {:.3e} particle spacings from the origin; \
+                     coordinates must stay within {MAX_COORDINATE_SPACINGS:.0e} spacings \
+                     (spacing 2r = {} m)",
+                    a[k],
+                    a[k].abs() / self.spacing,
+                    self.spacing
+                ),
+            )),
+        }
+    }
+
+    /// A positive finite length of at most [`MAX_EXTENT_SPACINGS`] spacings.
+    fn length(&self, path: &str, x: Real) -> Result<(), SceneError> {
+        self.positive(path, x)?;
+        self.span(path, x)
+    }
+
+    fn span(&self, path: &str, x: Real) -> Result<(), SceneError> {
+        if x <= MAX_EXTENT_SPACINGS * self.spacing {
             Ok(())
         } else {
             Err(self.err(
-                format!("{path}.max"),
-                format!("must exceed min on every axis, got min {min:?}, max {max:?}"),
+                path,
+                format!(
+                    "{x} m is {:.3e} particle spacings, more than the \
+                     {MAX_EXTENT_SPACINGS:.0e} spacings a scene may span (spacing 2r = {} m)",
+                    x / self.spacing,
+                    self.spacing
+                ),
             ))
         }
+    }
+
+    fn ordered(&self, path: &str, min: Vec3, max: Vec3) -> Result<(), SceneError> {
+        self.point(&format!("{path}.min"), min)?;
+        self.point(&format!("{path}.max"), max)?;
+        if !(0..3).all(|k| min[k] < max[k]) {
+            return Err(self.err(
+                format!("{path}.max"),
+                format!("must exceed min on every axis, got min {min:?}, max {max:?}"),
+            ));
+        }
+        for k in 0..3 {
+            self.span(&format!("{path}.max[{k}]"), max[k] - min[k])?;
+        }
+        Ok(())
     }
 
     fn iterations(&self, path: &str, min: usize, max: usize) -> Result<(), SceneError> {
@@ -92,7 +148,10 @@ impl Check<'_> {
 /// Checks every value of the scene that can be checked without sampling, naming the JSON path of
 /// the first offending value.
 pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
-    let c = Check { origin };
+    let c = Check {
+        origin,
+        spacing: scene.spacing(),
+    };
     if scene.name.trim().is_empty() {
         return Err(c.err("name", "must not be empty"));
     }
@@ -114,6 +173,8 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
     c.non_negative("gravity_ramp", scene.gravity_ramp)?;
     if let Some(p) = &scene.periodic {
         let h = scene.support_radius();
+        c.point("periodic.min", p.min)?;
+        c.point("periodic.max", p.max)?;
         for axis in 0..3 {
             if !p.axes[axis] {
                 continue;
@@ -131,6 +192,7 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                     format!("periodic length {len} is shorter than twice the support radius {h}"),
                 ));
             }
+            c.span(&format!("periodic.max[{axis}]"), len)?;
         }
     }
     if let Some(d) = &scene.domain {
@@ -192,8 +254,8 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
         match &f.shape {
             FluidShape::Box { min, max } => c.ordered(&format!("{p}.shape"), *min, *max)?,
             FluidShape::Sphere { center, radius } => {
-                c.finite3(&format!("{p}.shape.center"), *center)?;
-                c.positive(&format!("{p}.shape.radius"), *radius)?;
+                c.point(&format!("{p}.shape.center"), *center)?;
+                c.length(&format!("{p}.shape.radius"), *radius)?;
             }
         }
     }
@@ -250,11 +312,11 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                 size,
                 layers,
             } => {
-                c.finite3(&format!("{p}.center"), *center)?;
+                c.point(&format!("{p}.center"), *center)?;
                 c.finite3(&format!("{p}.normal"), *normal)?;
                 c.finite3(&format!("{p}.tangent"), *tangent)?;
-                c.positive(&format!("{p}.size[0]"), size[0])?;
-                c.positive(&format!("{p}.size[1]"), size[1])?;
+                c.length(&format!("{p}.size[0]"), size[0])?;
+                c.length(&format!("{p}.size[1]"), size[1])?;
                 *layers
             }
             Boundary::Sphere {
@@ -262,8 +324,8 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                 radius,
                 layers,
             } => {
-                c.finite3(&format!("{p}.center"), *center)?;
-                c.positive(&format!("{p}.radius"), *radius)?;
+                c.point(&format!("{p}.center"), *center)?;
+                c.length(&format!("{p}.radius"), *radius)?;
                 *layers
             }
             Boundary::Cylinder {
@@ -273,10 +335,10 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                 height,
                 layers,
             } => {
-                c.finite3(&format!("{p}.base"), *base)?;
+                c.point(&format!("{p}.base"), *base)?;
                 c.finite3(&format!("{p}.axis"), *axis)?;
-                c.positive(&format!("{p}.radius"), *radius)?;
-                c.positive(&format!("{p}.height"), *height)?;
+                c.length(&format!("{p}.radius"), *radius)?;
+                c.length(&format!("{p}.height"), *height)?;
                 *layers
             }
             Boundary::Mesh {
@@ -289,7 +351,7 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
                     return Err(c.err(format!("{p}.path"), "must not be empty"));
                 }
                 c.positive(&format!("{p}.scale"), *scale)?;
-                c.finite3(&format!("{p}.translate"), *translate)?;
+                c.point(&format!("{p}.translate"), *translate)?;
                 *layers
             }
         };
@@ -392,23 +454,12 @@ fn sample_fluid(
             v(*center) + Vector::splat(*radius),
         ),
     };
-    let basis: &'static [Vector] = match packing {
-        Packing::Cubic => &CUBIC,
-        Packing::Hexagonal => &FACE_CENTRED,
-    };
-    // Cell edge at one particle per dx^3.
-    let edge = dx * (basis.len() as Real).cbrt();
+    let (edge, basis) = packing_cell(packing, dx);
     let size = max - min;
     let spacing = match shape {
         FluidShape::Box { .. } => {
             // An edge shorter than a cell leaves the block empty (reported by the caller).
-            let cells = |len: Real| {
-                if len < edge * (1.0 - 1e-9) {
-                    0.5
-                } else {
-                    (len / edge).round()
-                }
-            };
+            let cells = |len: Real| box_cells(len, edge).max(0.5);
             Vector::new(
                 size.x / cells(size.x),
                 size.y / cells(size.y),
@@ -444,6 +495,25 @@ fn sample_fluid(
         }
     }
     (out, spacing, basis)
+}
+
+/// The cell edge of a packing at one particle per `dx^3`, and the cell's basis.
+pub(crate) fn packing_cell(packing: Packing, dx: Real) -> (Real, &'static [Vector]) {
+    let basis: &'static [Vector] = match packing {
+        Packing::Cubic => &CUBIC,
+        Packing::Hexagonal => &FACE_CENTRED,
+    };
+    (dx * (basis.len() as Real).cbrt(), basis)
+}
+
+/// Lattice cells along a box edge of length `len`: `round(len / edge)`, none for an edge
+/// shorter than a cell.
+pub(crate) fn box_cells(len: Real, edge: Real) -> Real {
+    if len < edge * (1.0 - 1e-9) {
+        0.0
+    } else {
+        (len / edge).round()
+    }
 }
 
 /// The simple cubic lattice: one particle per cell, at its centre.
@@ -651,7 +721,22 @@ impl KernelVisitor for VolumeVisitor<'_> {
 /// Validates the scene, samples fluid and boundaries, and builds the solvers.
 pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     validate(scene, origin)?;
-    let c = Check { origin };
+    let c = Check {
+        origin,
+        spacing: scene.spacing(),
+    };
+    // Particle ids are `u32`: refuse before sampling, not after allocating.
+    let fluid_estimate: Real = (0..scene.fluids.len())
+        .map(|i| crate::sizing::fluid_block_particles(scene, i))
+        .sum();
+    if fluid_estimate >= u32::MAX as Real {
+        return Err(c
+            .err(
+                "fluids",
+                format!("about {fluid_estimate:.3e} particles, more than 2^32 - 1"),
+            )
+            .into());
+    }
     let dx = scene.spacing();
     let r = scene.particle_radius;
     let h = scene.support_radius();
@@ -985,15 +1070,7 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     time_stepping
         .validate()
         .map_err(|e| c.err("time_step", e.to_string()))?;
-    // First step: the CFL step of the free-fall speed over the fluid's height (the velocity
-    // field is still at rest, so the CFL condition alone would allow the largest step).
-    let initial_dt = match time_stepping {
-        TimeStepping::Fixed { dt } => dt,
-        TimeStepping::Adaptive { cfl, min, max } => {
-            let speed = scene.default_speed_of_sound() / 10.0;
-            (cfl * r / speed).clamp(min, max)
-        }
-    };
+    let initial_dt = first_time_step(scene);
     Ok(Built {
         fluid,
         boundary,
@@ -1007,6 +1084,19 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         time_stepping,
         initial_dt,
     })
+}
+
+/// The first step: the fixed step, or the CFL step of the free-fall speed over the fluid's
+/// height (the velocity field is still at rest, so the CFL condition alone would allow the
+/// largest step).
+pub(crate) fn first_time_step(scene: &Scene) -> Real {
+    match scene.time_step {
+        TimeStepConfig::Fixed { dt } => dt,
+        TimeStepConfig::Adaptive { cfl, min, max } => {
+            let speed = scene.default_speed_of_sound() / 10.0;
+            (cfl * scene.particle_radius / speed).clamp(min, max)
+        }
+    }
 }
 
 /// Whether the fluid fills a domain it cannot leave: every axis periodic or closed at both ends
