@@ -2,8 +2,13 @@
 //! statistics, list and print the built-in scenes, and benchmark the DFSPH step.
 
 mod bench;
+mod check;
 mod format;
+mod interrupt;
+mod limits;
 mod load;
+mod output;
+mod progress;
 mod report;
 mod run;
 
@@ -17,7 +22,10 @@ use sph_sim::scenes;
 ///
 /// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame),
 /// OUT/stats.csv (one row per step) and OUT/scene.json (the fully resolved scene, runnable
-/// again with `sph run OUT/scene.json`).
+/// again with `sph run OUT/scene.json --overwrite`).
+///
+/// Exit status: 0 when done, 1 on an error, 2 on a usage error, 130 when Ctrl-C stopped a run
+/// (after a whole step, with its frames and stats.csv complete).
 #[derive(Debug, Parser)]
 #[command(name = "sph", version, propagate_version = true)]
 struct Cli {
@@ -29,6 +37,9 @@ struct Cli {
 enum Command {
     /// Run a scene: write PLY frames, stats.csv and the resolved scene.json.
     Run(run::RunArgs),
+    /// Validate a scene and show what it would simulate (particles, memory, materials,
+    /// pipeline, time step) without running it.
+    Check(check::CheckArgs),
     /// List the built-in scenes.
     Scenes,
     /// Print a built-in scene as JSON, a starting point for a scene file of your own.
@@ -130,23 +141,31 @@ fn list_scenes() {
     }
 }
 
-fn dispatch(cli: Cli) -> Result<()> {
+fn dispatch(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Run(args) => {
             init_threads(args.threads)?;
-            run::run(&args)
+            Ok(match run::run(&args)? {
+                run::RunEnd::Completed => ExitCode::SUCCESS,
+                run::RunEnd::Interrupted => ExitCode::from(interrupt::EXIT_INTERRUPTED),
+            })
+        }
+        Command::Check(args) => {
+            check::run(&args)?;
+            Ok(ExitCode::SUCCESS)
         }
         Command::Scenes => {
             list_scenes();
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
         Command::Scene { name } => {
             println!("{}", load::builtin(&name)?.to_json());
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
         Command::Bench(args) => {
             init_threads(args.threads)?;
-            bench::run(&args)
+            bench::run(&args)?;
+            Ok(ExitCode::SUCCESS)
         }
     }
 }
@@ -168,7 +187,7 @@ fn report_error(error: &anyhow::Error) {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match dispatch(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(error) => {
             report_error(&error);
             ExitCode::FAILURE

@@ -4,12 +4,14 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use sph_sim::{Observer, Recorder, RunSummary, SimError, Simulation, StepStats};
+use sph_sim::{Recorder, RunSummary, Simulation};
 
+use crate::interrupt::Interrupt;
+use crate::limits::{self, MemoryLimit};
 use crate::load::{self, Loaded};
+use crate::progress::{Display, Progress};
 use crate::report::{self, StageTime};
-use crate::{Solver, format};
+use crate::{Solver, format, output};
 
 /// Options of `sph run`.
 #[derive(Debug, clap::Args)]
@@ -43,7 +45,16 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_frames: bool,
 
-    /// No progress bar and no report: only errors and the final one-line result.
+    /// Write into an output folder that is not empty: the frames of the earlier run there are
+    /// removed, stats.csv and scene.json replaced.
+    #[arg(long)]
+    pub overwrite: bool,
+
+    #[command(flatten)]
+    pub memory: MemoryLimit,
+
+    /// No progress (bar or log lines) and no report: only errors and the final one-line
+    /// result.
     #[arg(short, long, conflicts_with = "verbose")]
     pub quiet: bool,
 
@@ -73,133 +84,17 @@ fn folder_name(name: &str) -> String {
     }
 }
 
-/// Removes `frame_NNNNN.ply` files of an earlier run from `OUT/frames`, so that the folder
-/// holds the frames of this run only.
-fn remove_old_frames(out: &Path) -> Result<usize> {
-    let dir = out.join("frames");
-    let entries = match std::fs::read_dir(&dir) {
-        Ok(entries) => entries,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
-        Err(e) => return Err(e).with_context(|| format!("{}: cannot list", dir.display())),
-    };
-    let mut removed = 0;
-    for entry in entries {
-        let entry = entry.with_context(|| format!("{}: cannot list", dir.display()))?;
-        let name = entry.file_name();
-        let Some(name) = name.to_str() else { continue };
-        let is_frame = name
-            .strip_prefix("frame_")
-            .and_then(|s| s.strip_suffix(".ply"))
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
-        if is_frame {
-            let path = entry.path();
-            std::fs::remove_file(&path).with_context(|| {
-                format!(
-                    "{}: cannot remove the frame of an earlier run",
-                    path.display()
-                )
-            })?;
-            removed += 1;
-        }
-    }
-    Ok(removed)
-}
-
-/// Wraps the [`Recorder`]: forwards every step and frame, draws the progress bar (at most ten
-/// times a second) and keeps per-stage maxima for the verbose report.
-struct Progress {
-    recorder: Recorder,
-    bar: Option<ProgressBar>,
-    end_time: f64,
-    start: Instant,
-    last_draw: Option<Instant>,
-    steps: u64,
-    stages: Vec<StageTime>,
-    last_time: f64,
-}
-
-/// Progress bar positions are simulated microseconds.
-fn micros(t: f64) -> u64 {
-    (t.max(0.0) * 1e6).round() as u64
-}
-
-impl Progress {
-    fn new(recorder: Recorder, end_time: f64, show_bar: bool) -> Self {
-        let bar = show_bar.then(|| {
-            let bar = ProgressBar::with_draw_target(
-                Some(micros(end_time)),
-                ProgressDrawTarget::stderr_with_hz(10),
-            )
-            .with_message(format!("t = 0.000/{end_time:.3} s"));
-            let style = ProgressStyle::with_template(
-                "[{elapsed_precise}] {bar:24.cyan/blue} {msg}, ETA {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> ");
-            bar.set_style(style);
-            bar
-        });
-        let mut progress = Self {
-            recorder,
-            bar,
-            end_time,
-            start: Instant::now(),
-            last_draw: None,
-            steps: 0,
-            stages: Vec::new(),
-            last_time: 0.0,
-        };
-        progress.draw(0.0);
-        progress
-    }
-
-    fn draw(&mut self, time: f64) {
-        let Some(bar) = &self.bar else { return };
-        let now = Instant::now();
-        if self
-            .last_draw
-            .is_some_and(|t| now.duration_since(t) < Duration::from_millis(100))
-        {
-            return;
-        }
-        self.last_draw = Some(now);
-        let elapsed = now.duration_since(self.start).as_secs_f64();
-        let rate = if elapsed > 0.0 {
-            self.steps as f64 / elapsed
-        } else {
-            0.0
-        };
-        bar.set_message(format!(
-            "t = {time:.3}/{:.3} s, {rate:.1} steps/s",
-            self.end_time
-        ));
-        bar.set_position(micros(time));
-    }
-
-    fn clear(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-impl Observer for Progress {
-    fn on_step(&mut self, sim: &Simulation, stats: &StepStats) -> Result<(), SimError> {
-        self.recorder.on_step(sim, stats)?;
-        self.steps += 1;
-        self.last_time = crate::real(stats.time);
-        report::accumulate(&mut self.stages, &stats.stage_seconds);
-        self.draw(crate::real(stats.time));
-        Ok(())
-    }
-
-    fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
-        self.recorder.on_frame(sim, frame)
-    }
+/// How a run ended, for the exit status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunEnd {
+    /// It reached its end time.
+    Completed,
+    /// Ctrl-C stopped it after a whole step.
+    Interrupted,
 }
 
 /// Runs `sph run`.
-pub fn run(args: &RunArgs) -> Result<()> {
+pub fn run(args: &RunArgs) -> Result<RunEnd> {
     let wall = Instant::now();
     let Loaded { mut scene, origin } = load::scene(args.scene.as_deref())?;
     if let Some(t) = args.end_time {
@@ -213,17 +108,16 @@ pub fn run(args: &RunArgs) -> Result<()> {
             .with_pressure_solver(solver.name())
             .with_context(|| format!("unknown pressure solver `{}`", solver.name()))?;
     }
-    let mut sim = Simulation::with_origin(&scene, &origin)?;
+    limits::check(&scene, &origin, &args.memory, args.fps.is_some())?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(folder_name(&scene.name)));
+    output::check(&out, args.overwrite)?;
+    let mut sim = Simulation::with_origin(&scene, &origin)?;
     let write_frames = !args.no_frames;
-    let removed = if write_frames {
-        remove_old_frames(&out)?
-    } else {
-        0
-    };
+    // A folder that passed the check holds an earlier run only with --overwrite.
+    let removed = output::remove_old_frames(&out)?;
     let recorder = Recorder::create(&out, &sim, write_frames)?;
     let fluid = sim.fluid().len() as u64;
     let boundary = sim.world().boundary.len() as u64;
@@ -233,6 +127,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             println!("  (removed {removed} frames of an earlier run from the output folder)");
         }
     }
+    let interrupt = Interrupt::install()?;
     if !args.quiet {
         println!(
             "Running {} ({}): {} fluid and {} boundary particles to t = {} s, output in {}",
@@ -245,7 +140,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         );
     }
     let end_time = scene.end_time;
-    let mut progress = Progress::new(recorder, crate::real(end_time), !args.quiet);
+    let display = Display::choose(args.quiet);
+    let mut progress = Progress::new(recorder, crate::real(end_time), display, interrupt);
     let result = sim.run(end_time, &mut progress);
     progress.clear();
     let frames = progress.recorder.frames_written();
@@ -271,6 +167,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
             scene.name, progress.last_time
         )
     })?;
+    let interrupted = progress.interrupted() && sim.time() < end_time;
+    if interrupted {
+        save_interrupted(&sim, &out)?;
+    }
     let wall = wall.elapsed();
     let result = RunResult {
         sim: &sim,
@@ -281,12 +181,34 @@ pub fn run(args: &RunArgs) -> Result<()> {
         write_frames,
         out: &out,
         wall,
+        interrupted,
     };
     if args.quiet {
         result.print_line();
     } else {
         result.print_report(&progress.stages, args.verbose);
     }
+    if interrupted {
+        eprintln!(
+            "interrupted by Ctrl-C at t = {:.6} s of {} s, after {} steps; {} and stats.csv \
+             in {} are complete up to there",
+            sim.time(),
+            end_time,
+            format::count(summary.steps),
+            match frames {
+                1 => "the frame".to_string(),
+                n => format!("the {n} frames"),
+            },
+            out.display()
+        );
+        return Ok(RunEnd::Interrupted);
+    }
+    Ok(RunEnd::Completed)
+}
+
+/// What an interrupted run keeps beyond its frames and `stats.csv`, which are complete up to
+/// its last step: this is the place for the checkpoint that lets it continue (the next issue).
+fn save_interrupted(_sim: &Simulation, _out: &Path) -> Result<()> {
     Ok(())
 }
 
@@ -350,6 +272,7 @@ struct RunResult<'a> {
     write_frames: bool,
     out: &'a Path,
     wall: Duration,
+    interrupted: bool,
 }
 
 impl RunResult<'_> {
@@ -366,7 +289,7 @@ impl RunResult<'_> {
     fn print_line(&self) {
         println!(
             "{}: {} steps to t = {:.4} s in {} ({} fluid particles, {} particle-steps/s), {} \
-             frames, output in {}",
+             frames, output in {}{}",
             self.sim.scene().name,
             format::count(self.summary.steps),
             self.sim.time(),
@@ -374,14 +297,26 @@ impl RunResult<'_> {
             format::count(self.fluid),
             format::si(self.throughput()),
             self.frames,
-            self.out.display()
+            self.out.display(),
+            if self.interrupted {
+                " (interrupted)"
+            } else {
+                ""
+            }
         );
     }
 
     fn print_report(&self, stages: &[StageTime], verbose: bool) {
         let s = self.summary;
         let steps = s.steps.max(1) as f64;
-        println!("Done.");
+        println!(
+            "{}",
+            if self.interrupted {
+                "Interrupted (Ctrl-C)."
+            } else {
+                "Done."
+            }
+        );
         println!(
             "  particles        {} fluid, {} boundary",
             format::count(self.fluid),

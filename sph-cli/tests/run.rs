@@ -126,13 +126,13 @@ fn default_output_folder_is_named_after_the_scene_and_old_frames_go() {
     assert_success(&sph(&dir, &args));
     let out = dir.join("out").join("hydrostatic");
     assert_eq!(frame_files(&out).len(), 3);
-    // A stale frame of a longer earlier run does not survive the next run.
+    // A stale frame of a longer earlier run does not survive the next run with --overwrite.
     std::fs::copy(
         out.join("frames/frame_00000.ply"),
         out.join("frames/frame_00099.ply"),
     )
     .unwrap();
-    assert_success(&sph(&dir, &args));
+    assert_success(&sph(&dir, &[&args[..], &["--overwrite"]].concat()));
     assert_eq!(frame_files(&out).len(), 3);
 }
 
@@ -308,6 +308,8 @@ fn huge_fixed_time_step_is_unstable_at_the_first_step() {
     let dir = scratch("unstable_dt");
     let mut scene = small_dam_break();
     scene["time_step"] = serde_json::json!({ "mode": "fixed", "dt": 0.5 });
+    // A frame per step at most (more frames than steps are refused).
+    scene["fps"] = serde_json::json!(2.0);
     let path = write_scene(&dir, "dt.json", &scene);
     let out_dir = dir.join("out");
     let out = sph(&dir, &["run", arg(&path), "--out", arg(&out_dir)]);
@@ -372,6 +374,8 @@ fn help_documents_every_run_option() {
         "--threads <N>",
         "--solver <SOLVER>",
         "--no-frames",
+        "--overwrite",
+        "--max-memory <GIB>",
         "-q, --quiet",
         "-v, --verbose",
         "dfsph",

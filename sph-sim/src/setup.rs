@@ -85,7 +85,7 @@ impl Check<'_> {
             Some(k) => Err(self.err(
                 path,
                 format!(
-                    "component {k} ({}) lies {:.3e} particle spacings from the origin; \
+                    "component {k} ({:e}) lies {:.3e} particle spacings from the origin; \
                      coordinates must stay within {MAX_COORDINATE_SPACINGS:.0e} spacings \
                      (spacing 2r = {} m)",
                     a[k],
@@ -109,7 +109,7 @@ impl Check<'_> {
             Err(self.err(
                 path,
                 format!(
-                    "{x} m is {:.3e} particle spacings, more than the \
+                    "{x:e} m is {:.3e} particle spacings, more than the \
                      {MAX_EXTENT_SPACINGS:.0e} spacings a scene may span (spacing 2r = {} m)",
                     x / self.spacing,
                     self.spacing

@@ -21,6 +21,11 @@ pub trait Observer {
     fn on_frame(&mut self, _sim: &Simulation, _frame: usize) -> Result<(), SimError> {
         Ok(())
     }
+    /// Asked after each step and its frames: `true` ends the run there, before `end_time`
+    /// (an interrupted run keeps every frame and step it completed).
+    fn stop_requested(&mut self) -> bool {
+        false
+    }
 }
 
 /// An SPH simulation built from a [`Scene`].
@@ -142,7 +147,9 @@ impl Simulation {
     }
 
     /// Runs until `end_time`, reporting steps and frames (at the scene's frame rate) to
-    /// `observer`. Frames continue their numbering across calls.
+    /// `observer`, or until the observer asks to stop ([`Observer::stop_requested`]; the run
+    /// then ends after a whole step, at [`Simulation::time`]). Frames continue their numbering
+    /// across calls.
     pub fn run(
         &mut self,
         end_time: Real,
@@ -165,6 +172,9 @@ impl Simulation {
             while self.world.time >= self.next_frame as Real * frame_dt - tolerance {
                 observer.on_frame(self, self.next_frame)?;
                 self.next_frame += 1;
+            }
+            if observer.stop_requested() {
+                break;
             }
         }
         Ok(summary)
@@ -238,5 +248,54 @@ impl Simulation {
     /// Gravity (m/s^2).
     pub fn gravity(&self) -> Vector {
         self.world.gravity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Material;
+
+    /// Asks to stop once it has seen `stop_after` steps.
+    struct StopAfter {
+        stop_after: u64,
+        steps: u64,
+        frames: usize,
+    }
+
+    impl Observer for StopAfter {
+        fn on_step(&mut self, _sim: &Simulation, _stats: &StepStats) -> Result<(), SimError> {
+            self.steps += 1;
+            Ok(())
+        }
+        fn on_frame(&mut self, _sim: &Simulation, _frame: usize) -> Result<(), SimError> {
+            self.frames += 1;
+            Ok(())
+        }
+        fn stop_requested(&mut self) -> bool {
+            self.steps >= self.stop_after
+        }
+    }
+
+    #[test]
+    fn a_stop_request_ends_the_run_after_a_whole_step() {
+        let scene = Scene::builder("stop")
+            .particle_radius(0.02)
+            .material(Material::water())
+            .fluid_box("water", [0.0, 0.0, 0.0], [0.2, 0.2, 0.2])
+            .container([0.0, 0.0, 0.0], [0.4, 0.4, 0.2])
+            .end_time(1.0)
+            .build()
+            .unwrap();
+        let mut sim = Simulation::new(&scene).unwrap();
+        let mut observer = StopAfter {
+            stop_after: 3,
+            steps: 0,
+            frames: 0,
+        };
+        let summary = sim.run(1.0, &mut observer).unwrap();
+        assert_eq!((summary.steps, sim.steps(), observer.steps), (3, 3, 3));
+        assert!(sim.time() > 0.0 && sim.time() < 0.1, "t = {}", sim.time());
+        assert_eq!(observer.frames, 1, "the initial frame");
     }
 }

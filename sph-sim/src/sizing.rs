@@ -182,9 +182,9 @@ fn boundary_particles(
                 reason,
             };
             let mesh = TriangleMesh::read_obj(path).map_err(|e| err(e.to_string()))?;
-            let extent = Aabb::from_points(&mesh.vertices)
-                .map_or(0.0, |b| b.size().max_element() * scale);
-            if !(extent <= MAX_EXTENT_SPACINGS * dx) {
+            let extent =
+                Aabb::from_points(&mesh.vertices).map_or(0.0, |b| b.size().max_element() * scale);
+            if extent.is_nan() || extent > MAX_EXTENT_SPACINGS * dx {
                 return Err(SceneError {
                     path: format!("boundaries[{i}].scale"),
                     ..err(format!(
@@ -366,7 +366,11 @@ mod tests {
         };
         let e = SceneSize::estimate(&scene, "test").unwrap_err();
         assert_eq!(e.path, "boundaries[0].max[0]");
-        assert!(e.reason.contains("spacings a scene may span"), "{}", e.reason);
+        assert!(
+            e.reason.contains("spacings a scene may span"),
+            "{}",
+            e.reason
+        );
         let e = Simulation::new(&scene).err().expect("refused");
         assert!(e.to_string().contains("boundaries[0].max[0]"), "{e}");
     }

@@ -46,9 +46,25 @@ pub fn assert_success(out: &Output) {
     );
 }
 
-/// Asserts that the command failed cleanly (non-zero exit, no panic) and returns its stderr.
+/// Whether a line of stderr is a progress log line (`[hh:mm:ss] t = ...`), which runs print
+/// when stderr is not a terminal.
+pub fn is_progress_line(line: &str) -> bool {
+    line.starts_with('[') && line.contains("] t = ")
+}
+
+/// Stderr without its progress log lines.
+pub fn stderr_without_progress(out: &Output) -> String {
+    stderr(out)
+        .lines()
+        .filter(|l| !is_progress_line(l))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// Asserts that the command failed cleanly (non-zero exit, no panic) and returns its stderr
+/// (without progress lines).
 pub fn assert_failure(out: &Output) -> String {
-    let err = stderr(out);
+    let err = stderr_without_progress(out);
     assert!(
         !out.status.success(),
         "sph should have failed\n--- stdout\n{}\n--- stderr\n{err}",
