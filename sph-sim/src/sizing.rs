@@ -224,6 +224,15 @@ mod tests {
         builder.build_unchecked()
     }
 
+    /// A cube of water of edge `side` in a corner of the container.
+    fn cube(side: Real) -> Scene {
+        let block = FluidShape::Box {
+            min: [0.0; 3],
+            max: [side; 3],
+        };
+        scene_with(block, Packing::Cubic, None)
+    }
+
     fn counts(scene: &Scene) -> (u64, u64, u64, u64) {
         let size = SceneSize::estimate(scene, "test").expect("valid scene");
         let sim = Simulation::new(scene).expect("the scene builds");
@@ -301,19 +310,19 @@ mod tests {
 
     #[test]
     fn memory_grows_with_particles_and_support() {
-        let block = FluidShape::Box {
-            min: [0.0, 0.0, 0.0],
-            max: [0.4, 0.4, 0.4],
-        };
-        let mut scene = scene_with(block, Packing::Cubic, None);
+        let mut scene = cube(0.4);
         let coarse = SceneSize::estimate(&scene, "test").unwrap();
         scene.particle_radius = 0.005;
         let fine = SceneSize::estimate(&scene, "test").unwrap();
         assert_eq!(fine.fluid_particles(), 8 * coarse.fluid_particles());
         let per_particle = (fine.memory_bytes - coarse.memory_bytes) as f64
             / (fine.fluid_particles() - coarse.fluid_particles()) as f64;
-        // 256 B + 40 B x 33.5 neighbours at h = 2 (2r).
-        assert!((per_particle - 1596.0).abs() < 1.0, "{per_particle}");
+        // Not below the peak measured for the dam break at h = 2 (2r), 1.45 kB per particle
+        // (15k against 123k particles), and not far above it.
+        assert!(
+            (1450.0..1.3 * 1450.0).contains(&per_particle),
+            "{per_particle}"
+        );
         scene.support_ratio = 3.0;
         let wide = SceneSize::estimate(&scene, "test").unwrap();
         assert!(wide.memory_bytes > 2 * fine.memory_bytes);
@@ -321,11 +330,7 @@ mod tests {
 
     #[test]
     fn time_steps_and_frame_rates() {
-        let block = FluidShape::Box {
-            min: [0.0, 0.0, 0.0],
-            max: [0.2, 0.2, 0.2],
-        };
-        let mut scene = scene_with(block, Packing::Cubic, None);
+        let mut scene = cube(0.2);
         let size = SceneSize::estimate(&scene, "test").unwrap();
         assert_eq!(size.largest_dt, 0.005);
         assert!(size.first_dt > 0.0 && size.first_dt <= 0.005);
@@ -344,34 +349,22 @@ mod tests {
 
     #[test]
     fn astronomical_geometry_is_refused_by_its_field() {
-        let block = FluidShape::Box {
-            min: [0.0, 0.0, 0.0],
-            max: [0.2, 0.2, 0.2],
-        };
-        let mut scene = scene_with(block, Packing::Cubic, None);
-        scene.boundaries[0] = Boundary::Container {
-            min: [0.0; 3],
-            max: [1e300, 1.0, 1.0],
-            open: Vec::new(),
-            moving: Vec::new(),
-        };
-        let e = SceneSize::estimate(&scene, "test").unwrap_err();
-        assert_eq!(e.path, "boundaries[0].max");
-        assert!(e.reason.contains("from the origin"), "{}", e.reason);
-        scene.boundaries[0] = Boundary::Container {
-            min: [0.0; 3],
-            max: [1e5, 1.0, 1.0],
-            open: Vec::new(),
-            moving: Vec::new(),
-        };
-        let e = SceneSize::estimate(&scene, "test").unwrap_err();
-        assert_eq!(e.path, "boundaries[0].max[0]");
-        assert!(
-            e.reason.contains("spacings a scene may span"),
-            "{}",
-            e.reason
-        );
-        let e = Simulation::new(&scene).err().expect("refused");
-        assert!(e.to_string().contains("boundaries[0].max[0]"), "{e}");
+        let mut scene = cube(0.2);
+        for (x, path, reason) in [
+            (1e300, "boundaries[0].max", "from the origin"),
+            (1e5, "boundaries[0].max[0]", "spacings a scene may span"),
+        ] {
+            scene.boundaries[0] = Boundary::Container {
+                min: [0.0; 3],
+                max: [x, 1.0, 1.0],
+                open: Vec::new(),
+                moving: Vec::new(),
+            };
+            let e = SceneSize::estimate(&scene, "test").unwrap_err();
+            assert_eq!(e.path, path);
+            assert!(e.reason.contains(reason), "{}", e.reason);
+            let e = Simulation::new(&scene).err().expect("refused");
+            assert!(e.to_string().contains(path), "{e}");
+        }
     }
 }
