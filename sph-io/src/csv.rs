@@ -1,13 +1,22 @@
-//! Per-step statistics as CSV: a writer that flushes every row, and a small reader for
+//! Per-step statistics as CSV: a writer that appends every row whole, and a small reader for
 //! numeric tables (our statistics, reference data).
+//!
+//! Crash safety of the writer: the header is written atomically (see
+//! [`crate::write_file_atomic`]), which also replaces the file of an earlier run in one step.
+//! Rewriting the whole file at every step would cost time quadratic in the steps, so rows are
+//! appended instead, each with a single `write` call of the complete line (no user-space
+//! buffer that could hold half a line), and [`CsvWriter::sync`] flushes them to disk (the
+//! recorder calls it at every frame). A process that is killed therefore leaves whole lines
+//! only; a write that fails part-way (a full disk) is cut back to the end of the previous
+//! line; a power cut can at worst lose the rows since the last sync.
 
 use std::fmt::Write as _;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::IoError;
-use crate::fs::read_file;
+use crate::fs::{read_file, write_file_atomic};
 
 /// One value of a CSV row.
 ///
@@ -87,19 +96,21 @@ impl CsvValue {
 }
 
 /// Writes a CSV file row by row: a header of column names, then one line per
-/// [`CsvWriter::write_row`], flushed at once so that a run that stops leaves a valid file up
-/// to its last row.
+/// [`CsvWriter::write_row`], handed to the operating system whole at once, so that a run that
+/// stops leaves a valid file up to its last row (see the module documentation).
 #[derive(Debug)]
 pub struct CsvWriter {
     path: PathBuf,
-    out: BufWriter<File>,
+    out: File,
     columns: Vec<String>,
     line: usize,
     buffer: String,
+    /// Length of the file after the last complete line.
+    len: u64,
 }
 
 impl CsvWriter {
-    /// Creates (or truncates) `path` and writes the header row.
+    /// Creates `path` with the header row, atomically replacing an existing file.
     ///
     /// Names must be non-empty, unique, and free of commas, quotes, line breaks and
     /// surrounding whitespace, and must not start with `#`.
@@ -146,17 +157,21 @@ impl CsvWriter {
                 )));
             }
         }
-        let file = File::create(&path).map_err(|e| IoError::io(&path, "create the file", e))?;
-        let mut writer = CsvWriter {
-            out: BufWriter::new(file),
+        let mut header = columns.join(",");
+        header.push('\n');
+        write_file_atomic(&path, header.as_bytes())?;
+        let out = OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(|e| IoError::io(&path, "open the file for appending", e))?;
+        Ok(CsvWriter {
+            out,
             line: 1,
-            buffer: columns.join(","),
+            len: header.len() as u64,
+            buffer: header,
             columns,
             path,
-        };
-        writer.buffer.push('\n');
-        writer.flush_buffer()?;
-        Ok(writer)
+        })
     }
 
     /// The path written to.
@@ -174,7 +189,7 @@ impl CsvWriter {
         self.line - 1
     }
 
-    /// Appends one row and flushes it to the file.
+    /// Appends one row, handing the whole line to the operating system in one call.
     ///
     /// ```
     /// # let path = std::env::temp_dir().join(format!("sph_io_csv_doc_{}.csv", std::process::id()));
@@ -189,7 +204,8 @@ impl CsvWriter {
     /// # Errors
     ///
     /// [`IoError::Csv`] if the number of values differs from the number of columns (nothing
-    /// is written then), [`IoError::Io`] if writing fails.
+    /// is written then), [`IoError::Io`] if writing fails (the file is then cut back to its
+    /// previous rows).
     pub fn write_row(&mut self, values: &[CsvValue]) -> Result<(), IoError> {
         if values.len() != self.columns.len() {
             return Err(IoError::Csv {
@@ -215,11 +231,29 @@ impl CsvWriter {
         Ok(())
     }
 
-    fn flush_buffer(&mut self) -> Result<(), IoError> {
+    /// Flushes the rows written so far to disk, so that they survive a power cut.
+    ///
+    /// # Errors
+    ///
+    /// [`IoError::Io`] naming the file.
+    pub fn sync(&mut self) -> Result<(), IoError> {
         self.out
-            .write_all(self.buffer.as_bytes())
-            .and_then(|()| self.out.flush())
-            .map_err(|e| IoError::io(&self.path, "write to the file", e))
+            .sync_data()
+            .map_err(|e| IoError::io(&self.path, "flush the file to disk", e))
+    }
+
+    fn flush_buffer(&mut self) -> Result<(), IoError> {
+        match self.out.write_all(self.buffer.as_bytes()) {
+            Ok(()) => {
+                self.len += self.buffer.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                // Leave no partial line behind: a later reader sees the earlier rows only.
+                let _ = self.out.set_len(self.len);
+                Err(IoError::io(&self.path, "write to the file", e))
+            }
+        }
     }
 }
 

@@ -23,7 +23,7 @@ pub enum IoError {
     },
 
     /// A particle frame handed to the PLY writer is inconsistent (slice lengths, field names,
-    /// comments, ids).
+    /// comments, ids), or a `.pvd` entry cannot be written (time not finite, bad file name).
     #[error("{path}: invalid particle frame: {reason}")]
     InvalidFrame {
         /// The file that was to be written (`<writer>` for [`crate::write_ply_to`]).
@@ -36,6 +36,16 @@ pub enum IoError {
     /// truncated payload, ...
     #[error("{path}: invalid PLY file: {reason}")]
     Ply {
+        /// The file read.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+
+    /// A VTK file (`.vtu` frame or `.pvd` collection) could not be read: not XML of the
+    /// expected shape, a missing or malformed attribute, truncated appended data, ...
+    #[error("{path}: invalid VTK file: {reason}")]
+    Vtk {
         /// The file read.
         path: PathBuf,
         /// What is wrong.
@@ -156,6 +166,7 @@ impl IoError {
             IoError::Io { path, .. }
             | IoError::InvalidFrame { path, .. }
             | IoError::Ply { path, .. }
+            | IoError::Vtk { path, .. }
             | IoError::Csv { path, .. }
             | IoError::CsvHeader { path, .. }
             | IoError::Json { path, .. }

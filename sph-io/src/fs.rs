@@ -2,7 +2,7 @@
 
 use std::ffi::OsString;
 use std::fs::{self, File, OpenOptions};
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -50,30 +50,71 @@ pub fn ensure_dir(path: impl AsRef<Path>) -> Result<(), IoError> {
 /// disk, then renamed over `path`. Readers never see a half-written file, and a crash leaves
 /// either the old file or the new one (plus, at worst, a hidden `.*.tmp` file).
 ///
-/// The folder must exist (see [`ensure_dir`]).
+/// The folder must exist (see [`ensure_dir`]). [`write_atomic`] streams instead of taking the
+/// whole content.
 ///
 /// # Errors
 ///
 /// [`IoError::InvalidPath`] if `path` has no file name, [`IoError::Io`] naming `path` and the
 /// step that failed otherwise. The temporary file is removed on failure.
 pub fn write_file_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), IoError> {
+    write_atomic(path, |out| out.write_all(bytes))
+}
+
+/// Writes `path` atomically from what `write` puts into the (buffered) writer it is given:
+/// the bytes go to a hidden temporary file in the same folder, which is flushed to disk and
+/// renamed over `path` only once `write` has returned `Ok`. If `write` or any later step
+/// fails, the temporary file is removed and `path` keeps its earlier content (or stays
+/// absent).
+///
+/// ```
+/// use std::io::{BufWriter, Write};
+///
+/// let path = std::env::temp_dir().join(format!("sph_io_atomic_doc_{}.txt", std::process::id()));
+/// sph_io::write_atomic(&path, |out| writeln!(out, "kept"))?;
+/// let failed = sph_io::write_atomic(&path, |out| {
+///     writeln!(out, "half")?;
+///     Err(std::io::Error::other("the encoder gave up"))
+/// });
+/// assert!(failed.is_err());
+/// assert_eq!(std::fs::read_to_string(&path).unwrap(), "kept\n");
+/// # std::fs::remove_file(&path).unwrap();
+/// # Ok::<(), sph_io::IoError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`IoError::InvalidPath`] if `path` has no file name; [`IoError::Io`] naming `path` and the
+/// step that failed (an error of `write` is reported as `write the temporary file`).
+pub fn write_atomic<F>(path: impl AsRef<Path>, write: F) -> Result<(), IoError>
+where
+    F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+{
     let path = path.as_ref();
     let tmp = temp_path(path)?;
-    let result = write_and_rename(path, &tmp, bytes);
+    let result = write_and_rename(path, &tmp, write);
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
     result
 }
 
-fn write_and_rename(path: &Path, tmp: &Path, bytes: &[u8]) -> Result<(), IoError> {
-    let mut file = OpenOptions::new()
+fn write_and_rename<F>(path: &Path, tmp: &Path, write: F) -> Result<(), IoError>
+where
+    F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+{
+    let file = OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(tmp)
         .map_err(|e| IoError::io(path, "create the temporary file", e))?;
-    file.write_all(bytes)
+    let mut out = BufWriter::with_capacity(1 << 16, file);
+    write(&mut out)
+        .and_then(|()| out.flush())
         .map_err(|e| IoError::io(path, "write the temporary file", e))?;
+    let file = out
+        .into_inner()
+        .map_err(|e| IoError::io(path, "write the temporary file", e.into_error()))?;
     file.sync_data()
         .map_err(|e| IoError::io(path, "flush the temporary file to disk", e))?;
     drop::<File>(file);

@@ -1,10 +1,12 @@
-//! Files of the simulation: particle frames as binary PLY (for Houdini, Blender, ParaView),
-//! per-step statistics as CSV, and JSON scene and configuration files.
+//! Files of the simulation: particle frames as binary PLY (for Houdini, Blender, ParaView) and
+//! as VTK XML `.vtu` files with a `.pvd` time series (for ParaView), per-step statistics as
+//! CSV, and JSON scene and configuration files.
 //!
 //! Every function returns [`IoError`] on failure, never panics on bad input, and every error
 //! message names the file and the reason (for JSON also the path of the offending value, for
-//! CSV the line and column). Files that are written whole (PLY frames, JSON) are written
-//! atomically: to a temporary file in the same folder, then renamed into place.
+//! CSV the line and column). Files that are written whole (PLY and VTU frames, `.pvd`
+//! collections, JSON, the CSV header) are written atomically: to a temporary file in the same
+//! folder, then renamed into place ([`write_atomic`]); CSV rows are appended whole.
 //!
 //! ```
 //! use sph_io::{CsvWriter, ensure_dir, read_csv};
@@ -25,12 +27,17 @@ mod error;
 mod fs;
 mod json;
 mod ply;
+mod pvd;
+mod vtu;
+mod xml;
 
 pub use csv::{CsvValue, CsvWriter, Table, read_csv};
 pub use error::{IoError, JsonErrorCategory};
-pub use fs::{ensure_dir, write_file_atomic};
+pub use fs::{ensure_dir, write_atomic, write_file_atomic};
 pub use json::{parse_json, read_json, write_json_pretty};
 pub use ply::{
     Frame, PlyColumn, PlyData, PlyProperty, PlyScalarType, RESERVED_PLY_NAMES, encode_ply,
     parse_ply, read_ply, write_ply, write_ply_to,
 };
+pub use pvd::{PvdEntry, PvdWriter, read_pvd, write_pvd};
+pub use vtu::{VTU_VELOCITY, VtuArray, VtuData, read_vtu, write_vtu};

@@ -124,6 +124,13 @@ impl<'a> Frame<'a> {
 
     /// Checks lengths, names, comments and ids; the reason of the first problem found.
     fn validate(&self) -> Result<(), String> {
+        self.validate_fields()?;
+        self.validate_ply_extras()
+    }
+
+    /// Checks the slice lengths and the names of the extra scalar fields (what every format
+    /// needs); the reason of the first problem found.
+    pub(crate) fn validate_fields(&self) -> Result<(), String> {
         let n = self.position.len();
         let lengths = [
             ("velocity", self.velocity.len()),
@@ -149,6 +156,11 @@ impl<'a> Frame<'a> {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Checks the header comments and the ids for PLY.
+    fn validate_ply_extras(&self) -> Result<(), String> {
         for comment in self.comments {
             if let Some(c) = comment.chars().find(|c| c.is_control()) {
                 return Err(format!(

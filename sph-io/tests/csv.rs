@@ -69,6 +69,28 @@ fn every_row_is_on_disk_before_the_writer_is_dropped() {
 }
 
 #[test]
+fn a_new_run_replaces_the_file_of_an_earlier_one_whole() {
+    let dir = TempDir::new("csv_replace");
+    let path = dir.join("stats.csv");
+    let mut old = CsvWriter::create(&path, &["step", "energy"]).unwrap();
+    for step in 0..4u32 {
+        old.write_row(&[step.into(), 1.5f64.into()]).unwrap();
+    }
+    old.sync().unwrap();
+    drop(old);
+
+    let mut new = CsvWriter::create(&path, &["step", "time", "dt"]).unwrap();
+    new.write_row(&[1u32.into(), 0.1f64.into(), 0.1f64.into()])
+        .unwrap();
+    new.sync().unwrap();
+    assert_eq!(
+        fs::read_to_string(&path).unwrap(),
+        "step,time,dt\n1,0.1,0.1\n"
+    );
+    assert_eq!(dir.entries(), ["stats.csv"]);
+}
+
+#[test]
 fn non_finite_and_extreme_floats_round_trip() {
     let dir = TempDir::new("csv_non_finite");
     let path = dir.join("stats.csv");
@@ -146,7 +168,7 @@ fn writer_errors_name_the_file() {
     assert!(matches!(err, IoError::Io { .. }), "{err:?}");
     assert_contains_all(
         &err.to_string(),
-        &["missing/stats.csv", "cannot create the file"],
+        &["missing/stats.csv", "cannot create the temporary file"],
     );
 }
 

@@ -51,3 +51,45 @@ fn the_error_type_is_a_thread_safe_std_error() {
     fn check<T: std::error::Error + Send + Sync + 'static>() {}
     check::<IoError>();
 }
+
+#[test]
+fn a_failing_writer_leaves_the_target_and_no_temporary_file() {
+    use std::io::Write;
+    let dir = TempDir::new("fs_atomic_fail");
+    let path = dir.join("frame.vtu");
+    sph_io::write_atomic(&path, |out| out.write_all(b"old frame")).unwrap();
+
+    let err = sph_io::write_atomic(&path, |out| {
+        out.write_all(&[7u8; 100_000])?; // more than the buffer: part reaches the temp file
+        Err(std::io::Error::other("the encoder gave up"))
+    })
+    .unwrap_err();
+    assert!(matches!(err, IoError::Io { .. }), "{err:?}");
+    assert_contains_all(
+        &err.to_string(),
+        &[
+            "frame.vtu",
+            "write the temporary file",
+            "the encoder gave up",
+        ],
+    );
+    assert_eq!(fs::read(&path).unwrap(), b"old frame");
+    assert_eq!(dir.entries(), ["frame.vtu"]);
+
+    // A file that did not exist stays absent.
+    let fresh = dir.join("fresh.pvd");
+    assert!(sph_io::write_atomic(&fresh, |_| Err(std::io::Error::other("no"))).is_err());
+    assert_eq!(dir.entries(), ["frame.vtu"]);
+}
+
+#[test]
+fn a_missing_folder_is_reported_and_leaves_nothing() {
+    let dir = TempDir::new("fs_atomic_nofolder");
+    let path = dir.join("absent/frame.ply");
+    let err = write_file_atomic(&path, b"x").unwrap_err();
+    assert_contains_all(
+        &err.to_string(),
+        &["absent/frame.ply", "create the temporary file"],
+    );
+    assert!(dir.entries().is_empty());
+}
