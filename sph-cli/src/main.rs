@@ -15,7 +15,8 @@ use sph_sim::scenes;
 
 /// Run SPH fluid simulations: DFSPH or WCSPH, scenes from JSON files or built in.
 ///
-/// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame),
+/// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame; with
+/// `--format vtk` frame_00000.vtu and OUT/frames.pvd),
 /// OUT/stats.csv (one row per step) and OUT/scene.json (the fully resolved scene, runnable
 /// again with `sph run OUT/scene.json`).
 #[derive(Debug, Parser)]
@@ -56,6 +57,28 @@ impl Solver {
         match self {
             Solver::Dfsph => "dfsph",
             Solver::Wcsph => "wcsph",
+        }
+    }
+}
+
+/// Frame formats selectable on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FrameFormatArg {
+    /// Binary PLY, frames/frame_00000.ply (Houdini, Blender, ParaView).
+    #[default]
+    Ply,
+    /// VTK XML frames/frame_00000.vtu and the series frames.pvd (ParaView).
+    Vtk,
+    /// Both side by side.
+    Both,
+}
+
+impl From<FrameFormatArg> for sph_sim::FrameFormat {
+    fn from(format: FrameFormatArg) -> Self {
+        match format {
+            FrameFormatArg::Ply => Self::Ply,
+            FrameFormatArg::Vtk => Self::Vtk,
+            FrameFormatArg::Both => Self::Both,
         }
     }
 }

@@ -39,9 +39,20 @@ pub struct RunArgs {
     #[arg(long, value_enum, value_name = "SOLVER")]
     pub solver: Option<Solver>,
 
-    /// Write no PLY frames, only stats.csv and scene.json.
+    /// Write no frames, only stats.csv and scene.json.
     #[arg(long)]
     pub no_frames: bool,
+
+    /// Frame format: ply (frames/frame_00000.ply), vtk (frames/frame_00000.vtu and the
+    /// ParaView series frames.pvd) or both.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "FORMAT",
+        default_value = "ply",
+        conflicts_with = "no_frames"
+    )]
+    pub format: crate::FrameFormatArg,
 
     /// No progress bar and no report: only errors and the final one-line result.
     #[arg(short, long, conflicts_with = "verbose")]
@@ -73,9 +84,16 @@ fn folder_name(name: &str) -> String {
     }
 }
 
-/// Removes `frame_NNNNN.ply` files of an earlier run from `OUT/frames`, so that the folder
-/// holds the frames of this run only.
+/// Removes `frame_NNNNN.ply` and `.vtu` files of an earlier run from `OUT/frames` (and its
+/// `OUT/frames.pvd`), so that the folder holds the frames of this run only.
 fn remove_old_frames(out: &Path) -> Result<usize> {
+    let series = out.join(sph_sim::recording::PVD_FILE);
+    match std::fs::remove_file(&series) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(e).with_context(|| format!("{}: cannot remove", series.display()));
+        }
+        _ => {}
+    }
     let dir = out.join("frames");
     let entries = match std::fs::read_dir(&dir) {
         Ok(entries) => entries,
@@ -87,11 +105,7 @@ fn remove_old_frames(out: &Path) -> Result<usize> {
         let entry = entry.with_context(|| format!("{}: cannot list", dir.display()))?;
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        let is_frame = name
-            .strip_prefix("frame_")
-            .and_then(|s| s.strip_suffix(".ply"))
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
-        if is_frame {
+        if sph_sim::recording::is_frame_file_name(name) {
             let path = entry.path();
             std::fs::remove_file(&path).with_context(|| {
                 format!(
@@ -224,7 +238,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     } else {
         0
     };
-    let recorder = Recorder::create(&out, &sim, write_frames)?;
+    let recorder =
+        Recorder::create(&out, &sim, write_frames)?.with_frame_format(args.format.into())?;
     let fluid = sim.fluid().len() as u64;
     let boundary = sim.world().boundary.len() as u64;
     if args.verbose {

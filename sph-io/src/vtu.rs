@@ -75,7 +75,7 @@ impl Values<'_> {
 
     fn byte_len(&self) -> u64 {
         let bytes = match self {
-            Values::Reals(v) => v.len() * size_of::<Real>(),
+            Values::Reals(v) => std::mem::size_of_val(*v),
             Values::Vectors(v) => v.len() * 3 * size_of::<Real>(),
             Values::UInt32(v) => v.len() * 4,
             Values::Materials(v) => v.len() * 4,
@@ -425,13 +425,11 @@ fn parse(bytes: &[u8]) -> Result<VtuData, String> {
                 })?;
                 announced.push(announce(tag, kind, section)?);
             }
-            ("AppendedData", TagKind::Open) => {
-                if tag.attribute("encoding") != Some("raw") {
-                    return Err(format!(
-                        "<AppendedData> has encoding {:?}; only `raw` is read",
-                        tag.attribute("encoding").unwrap_or("")
-                    ));
-                }
+            ("AppendedData", TagKind::Open) if tag.attribute("encoding") != Some("raw") => {
+                return Err(format!(
+                    "<AppendedData> has encoding {:?}; only `raw` is read",
+                    tag.attribute("encoding").unwrap_or("")
+                ));
             }
             _ => {}
         }

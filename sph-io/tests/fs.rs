@@ -54,7 +54,6 @@ fn the_error_type_is_a_thread_safe_std_error() {
 
 #[test]
 fn a_failing_writer_leaves_the_target_and_no_temporary_file() {
-    use std::io::Write;
     let dir = TempDir::new("fs_atomic_fail");
     let path = dir.join("frame.vtu");
     sph_io::write_atomic(&path, |out| out.write_all(b"old frame")).unwrap();

@@ -1,4 +1,6 @@
 //! VTK XML frames (`.vtu`) and `.pvd` collections: round trips, layout and errors.
+// `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#![allow(clippy::unnecessary_cast)]
 
 mod common;
 
@@ -8,17 +10,40 @@ use common::{TempDir, assert_contains_all};
 use sph_io::{Frame, IoError, PvdEntry, PvdWriter, read_pvd, read_vtu, write_pvd, write_vtu};
 use sph_kernels::math::{Real, Vector, vector};
 
+/// The mandatory fields of a frame.
+struct Particles {
+    position: Vec<Vector>,
+    velocity: Vec<Vector>,
+    density: Vec<Real>,
+    pressure: Vec<Real>,
+    id: Vec<u32>,
+}
+
+impl Particles {
+    fn frame(&self, time: f64) -> Frame<'_> {
+        Frame::new(
+            time,
+            &self.position,
+            &self.velocity,
+            &self.density,
+            &self.pressure,
+            &self.id,
+        )
+    }
+}
+
 /// Values that are not round in binary, so that any loss of precision shows.
-fn particles(n: usize) -> (Vec<Vector>, Vec<Vector>, Vec<Real>, Vec<Real>, Vec<u32>) {
+fn particles(n: usize) -> Particles {
     let x = |i: usize, k: usize| (i * 7 + k) as Real / 3.0 - 1.1;
-    let position = (0..n).map(|i| vector(x(i, 0), x(i, 1), x(i, 2))).collect();
-    let velocity = (0..n)
-        .map(|i| vector(-x(i, 3), x(i, 4) * 1e-7, 1e9))
-        .collect();
-    let density = (0..n).map(|i| 1000.0 + x(i, 5)).collect();
-    let pressure = (0..n).map(|i| x(i, 6) * 1e5).collect();
-    let id = (0..n).map(|i| u32::MAX - i as u32).collect();
-    (position, velocity, density, pressure, id)
+    Particles {
+        position: (0..n).map(|i| vector(x(i, 0), x(i, 1), x(i, 2))).collect(),
+        velocity: (0..n)
+            .map(|i| vector(-x(i, 3), x(i, 4) * 1e-7, 1e9))
+            .collect(),
+        density: (0..n).map(|i| 1000.0 + x(i, 5)).collect(),
+        pressure: (0..n).map(|i| x(i, 6) * 1e5).collect(),
+        id: (0..n).map(|i| u32::MAX - i as u32).collect(),
+    }
 }
 
 fn as_f64(values: &[Real]) -> Vec<f64> {
@@ -37,7 +62,7 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
     let dir = TempDir::new("vtu_round_trip");
     let path = dir.join("frame_00003.vtu");
     let n = 37;
-    let (position, velocity, density, pressure, id) = particles(n);
+    let p = particles(n);
     let viscosity: Vec<Real> = (0..n).map(|i| 1e-6 * (i as Real + 0.3)).collect();
     let shear_rate: Vec<Real> = (0..n).map(|i| (i as Real).sqrt() / 7.0).collect();
     let material: Vec<u16> = (0..n).map(|i| (i % 3) as u16 * 1000).collect();
@@ -45,7 +70,8 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
         ("viscosity", &viscosity[..]),
         ("shear_rate", &shear_rate[..]),
     ];
-    let frame = Frame::new(0.1 + 0.2, &position, &velocity, &density, &pressure, &id)
+    let frame = p
+        .frame(0.1 + 0.2)
         .with_scalars(&scalars)
         .with_material(&material);
     write_vtu(&path, &frame).unwrap();
@@ -54,7 +80,7 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
     let data = read_vtu(&path).unwrap();
     assert_eq!(data.time, Some(0.1 + 0.2));
     assert_eq!(data.point_count, n);
-    assert_eq!(data.points, as_f64_vectors(&position));
+    assert_eq!(data.points, as_f64_vectors(&p.position));
     let names: Vec<&str> = data.point_data.iter().map(|a| a.name.as_str()).collect();
     assert_eq!(
         names,
@@ -70,10 +96,13 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
     );
     let velocity_array = data.point_array("velocity").unwrap();
     assert_eq!(velocity_array.components, 3);
-    assert_eq!(velocity_array.vectors().unwrap(), as_f64_vectors(&velocity));
+    assert_eq!(
+        velocity_array.vectors().unwrap(),
+        as_f64_vectors(&p.velocity)
+    );
     for (name, values) in [
-        ("density", &density),
-        ("pressure", &pressure),
+        ("density", &p.density),
+        ("pressure", &p.pressure),
         ("viscosity", &viscosity),
         ("shear_rate", &shear_rate),
     ] {
@@ -85,7 +114,7 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
     assert_eq!(ids.vtk_type, "UInt32");
     assert_eq!(
         ids.values,
-        id.iter().map(|&i| f64::from(i)).collect::<Vec<_>>()
+        p.id.iter().map(|&i| f64::from(i)).collect::<Vec<_>>()
     );
     let materials = data.point_array("material").unwrap();
     assert_eq!(materials.vtk_type, "Int32");
@@ -107,12 +136,7 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
 fn the_header_is_what_paraview_reads() {
     let dir = TempDir::new("vtu_header");
     let path = dir.join("f.vtu");
-    let (position, velocity, density, pressure, id) = particles(2);
-    write_vtu(
-        &path,
-        &Frame::new(0.5, &position, &velocity, &density, &pressure, &id),
-    )
-    .unwrap();
+    write_vtu(&path, &particles(2).frame(0.5)).unwrap();
     let bytes = fs::read(&path).unwrap();
     let text = String::from_utf8_lossy(&bytes);
     assert_contains_all(
@@ -144,28 +168,30 @@ fn an_empty_frame_has_no_cell() {
 fn inconsistent_frames_are_refused_and_write_nothing() {
     let dir = TempDir::new("vtu_invalid");
     let path = dir.join("bad.vtu");
-    let (position, velocity, density, pressure, id) = particles(3);
-    let short = [1.0, 2.0];
-    let cases: Vec<(Vec<(&str, &[Real])>, &str)> = vec![
+    let p = particles(3);
+    let density = &p.density[..];
+    let short: [Real; 2] = [1.0, 2.0];
+    let cases = [
         (
-            vec![("viscosity", &short[..])],
+            "viscosity",
+            &short[..],
             "scalar field `viscosity` has 2 values",
         ),
-        (vec![("velocity", &density[..])], "`velocity` is reserved"),
-        (
-            vec![("density", &density[..])],
-            "reserved for a built-in property",
-        ),
-        (vec![("two words", &density[..])], "contains whitespace"),
+        ("velocity", density, "`velocity` is reserved"),
+        ("density", density, "reserved for a built-in property"),
+        ("two words", density, "contains whitespace"),
     ];
-    for (scalars, reason) in cases {
-        let frame =
-            Frame::new(0.0, &position, &velocity, &density, &pressure, &id).with_scalars(&scalars);
+    for (name, values, reason) in cases {
+        let scalars = [(name, values)];
+        let frame = p.frame(0.0).with_scalars(&scalars);
         let err = write_vtu(&path, &frame).unwrap_err();
         assert!(matches!(err, IoError::InvalidFrame { .. }), "{err:?}");
         assert_contains_all(&err.to_string(), &["bad.vtu", reason]);
     }
-    let frame = Frame::new(0.0, &position, &velocity[..2], &density, &pressure, &id);
+    let frame = Frame {
+        velocity: &p.velocity[..2],
+        ..p.frame(0.0)
+    };
     let err = write_vtu(&path, &frame).unwrap_err();
     assert_contains_all(
         &err.to_string(),
@@ -178,12 +204,7 @@ fn inconsistent_frames_are_refused_and_write_nothing() {
 fn damaged_files_are_clear_errors() {
     let dir = TempDir::new("vtu_damaged");
     let good = dir.join("good.vtu");
-    let (position, velocity, density, pressure, id) = particles(5);
-    write_vtu(
-        &good,
-        &Frame::new(0.0, &position, &velocity, &density, &pressure, &id),
-    )
-    .unwrap();
+    write_vtu(&good, &particles(5).frame(0.0)).unwrap();
     let bytes = fs::read(&good).unwrap();
     let bad = dir.join("bad.vtu");
     let text = String::from_utf8_lossy(&bytes).into_owned();

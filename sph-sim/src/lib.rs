@@ -21,7 +21,7 @@ mod world;
 
 pub use builder::SceneBuilder;
 pub use error::{InstabilityError, SceneError, SimError};
-pub use recording::Recorder;
+pub use recording::{FrameFormat, Recorder};
 pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};
 pub use stages::{Pipeline, Stage};

@@ -1,22 +1,62 @@
-//! Writing a run to disk: PLY frames, `stats.csv` and the resolved `scene.json`.
+//! Writing a run to disk: PLY and/or VTU frames (with a `.pvd` series), `stats.csv` and the
+//! resolved `scene.json`.
+//!
+//! Frame `k` is `OUT/frames/frame_<k>.<ext>`, `k` zero-padded to 5 digits (`frame_00000.ply`):
+//! a fixed-width number before the extension, the pattern ParaView groups into a sequence and
+//! Houdini's `$F5` names. From frame 100000 on the number simply has more digits
+//! (`frame_100000.ply`), as `$F5` prints it too; tools that sort names as text would then
+//! place it before `frame_10001`, ParaView and Houdini go by the number.
 
 use std::path::{Path, PathBuf};
 
-use sph_io::{CsvWriter, Frame};
+use sph_io::{CsvWriter, Frame, PvdWriter};
 
 use crate::{Observer, SimError, Simulation, StepStats};
 
-/// Writes `OUT/frames/frame_NNNNN.ply` at every frame, one row of `OUT/stats.csv` per step, and
-/// `OUT/scene.json` (the fully resolved scene) at creation. Frames are written atomically, so a
-/// run that stops leaves every frame written before intact.
+/// The file format of the frames.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum FrameFormat {
+    /// Binary PLY (`frame_NNNNN.ply`), for Houdini, Blender and ParaView.
+    #[default]
+    Ply,
+    /// VTK XML UnstructuredGrid (`frame_NNNNN.vtu`) and the series `OUT/frames.pvd`, for
+    /// ParaView.
+    Vtk,
+    /// Both, side by side.
+    Both,
+}
+
+impl FrameFormat {
+    /// Whether PLY frames are written.
+    pub fn ply(self) -> bool {
+        matches!(self, FrameFormat::Ply | FrameFormat::Both)
+    }
+
+    /// Whether VTU frames and the `.pvd` series are written.
+    pub fn vtk(self) -> bool {
+        matches!(self, FrameFormat::Vtk | FrameFormat::Both)
+    }
+}
+
+/// Writes `OUT/frames/frame_NNNNN.ply` (or `.vtu`, see [`FrameFormat`]) at every frame, one row
+/// of `OUT/stats.csv` per step, and `OUT/scene.json` (the fully resolved scene) at creation.
+/// Frames, the `.pvd` series and `scene.json` are written atomically and `stats.csv` gets
+/// whole lines, flushed to disk at every frame, so a run that stops leaves every file valid up
+/// to its last frame and step.
 pub struct Recorder {
     out: PathBuf,
     stats: CsvWriter,
     frames_written: usize,
     write_frames: bool,
+    format: FrameFormat,
+    /// The series of VTU frames, when they are written.
+    pvd: Option<PvdWriter>,
     /// Materials with columns in `stats.csv`.
     materials: usize,
 }
+
+/// The `.pvd` series of the VTU frames, in the output folder (beside `frames/`).
+pub const PVD_FILE: &str = "frames.pvd";
 
 impl Recorder {
     /// Creates the output folder and writes `scene.json`.
@@ -34,7 +74,26 @@ impl Recorder {
             materials: materials.len(),
             frames_written: 0,
             write_frames,
+            format: FrameFormat::Ply,
+            pvd: None,
         })
+    }
+
+    /// The same recorder writing its frames in `format` (PLY unless changed); for VTK it
+    /// writes an empty `OUT/frames.pvd` at once, replacing the series of an earlier run.
+    pub fn with_frame_format(mut self, format: FrameFormat) -> Result<Self, SimError> {
+        self.format = format;
+        self.pvd = if format.vtk() && self.write_frames {
+            Some(PvdWriter::create(self.out.join(PVD_FILE))?)
+        } else {
+            None
+        };
+        Ok(self)
+    }
+
+    /// The format of the frames.
+    pub fn frame_format(&self) -> FrameFormat {
+        self.format
     }
 
     /// Number of frames written.
@@ -47,14 +106,45 @@ impl Recorder {
         &self.out
     }
 
-    /// Path of frame `k`.
+    /// Path of the PLY frame `k`.
     pub fn frame_path(out: &Path, k: usize) -> PathBuf {
-        out.join("frames").join(format!("frame_{k:05}.ply"))
+        out.join("frames").join(frame_file_name(k, "ply"))
     }
+
+    /// Path of the VTU frame `k`.
+    pub fn vtu_frame_path(out: &Path, k: usize) -> PathBuf {
+        out.join("frames").join(frame_file_name(k, "vtu"))
+    }
+}
+
+/// `frame_NNNNN.<extension>`: `k` with at least 5 digits (see the module documentation).
+pub fn frame_file_name(k: usize, extension: &str) -> String {
+    format!("frame_{k:05}.{extension}")
+}
+
+/// Whether `name` is a frame file of a run, `frame_<digits>.ply` or `.vtu`.
+pub fn is_frame_file_name(name: &str) -> bool {
+    name.strip_prefix("frame_")
+        .and_then(|s| s.strip_suffix(".ply").or_else(|| s.strip_suffix(".vtu")))
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
 }
 
 /// Writes the current state of `sim` as a PLY frame.
 pub fn write_frame(path: &Path, sim: &Simulation) -> Result<(), SimError> {
+    with_frame(sim, |frame| Ok(sph_io::write_ply(path, frame)?))
+}
+
+/// Writes the current state of `sim` as a VTU frame.
+pub fn write_vtu_frame(path: &Path, sim: &Simulation) -> Result<(), SimError> {
+    with_frame(sim, |frame| Ok(sph_io::write_vtu(path, frame)?))
+}
+
+/// Calls `write` with the frame of the current state of `sim`: positions, velocity, density,
+/// pressure, ids and, where present, viscosity, the stages' scalar fields and the material.
+fn with_frame(
+    sim: &Simulation,
+    write: impl FnOnce(&Frame<'_>) -> Result<(), SimError>,
+) -> Result<(), SimError> {
     let f = sim.fluid();
     // Shear-dependent fluids export the viscosity each particle had in the step; scenes with
     // several materials, or any shear-dependent one, the material index of each particle.
@@ -78,8 +168,7 @@ pub fn write_frame(path: &Path, sim: &Simulation) -> Result<(), SimError> {
     } else {
         frame
     };
-    sph_io::write_ply(path, &frame)?;
-    Ok(())
+    write(&frame)
 }
 
 impl Observer for Recorder {
@@ -90,9 +179,52 @@ impl Observer for Recorder {
 
     fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
         if self.write_frames {
-            write_frame(&Self::frame_path(&self.out, frame), sim)?;
+            if self.format.ply() {
+                write_frame(&Self::frame_path(&self.out, frame), sim)?;
+            }
+            if let Some(pvd) = &mut self.pvd {
+                write_vtu_frame(&Self::vtu_frame_path(&self.out, frame), sim)?;
+                pvd.push(
+                    sim.time() as f64,
+                    format!("frames/{}", frame_file_name(frame, "vtu")),
+                )?;
+            }
             self.frames_written += 1;
         }
+        // The rows of the steps up to this frame survive a power cut from here on.
+        self.stats.sync()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_numbers_have_five_digits_and_grow_past_99999() {
+        assert_eq!(frame_file_name(0, "ply"), "frame_00000.ply");
+        assert_eq!(frame_file_name(99_999, "vtu"), "frame_99999.vtu");
+        assert_eq!(frame_file_name(100_000, "ply"), "frame_100000.ply");
+        assert_eq!(
+            Recorder::vtu_frame_path(Path::new("out"), 42),
+            Path::new("out/frames/frame_00042.vtu")
+        );
+    }
+
+    #[test]
+    fn frame_files_are_told_from_other_files() {
+        for name in ["frame_00000.ply", "frame_123456.vtu"] {
+            assert!(is_frame_file_name(name), "{name}");
+        }
+        for name in [
+            "frame_.ply",
+            "frame_0001a.ply",
+            "frame_00001.obj",
+            "frames.pvd",
+            "x.ply",
+        ] {
+            assert!(!is_frame_file_name(name), "{name}");
+        }
     }
 }
