@@ -1,4 +1,4 @@
-//! `sph`: run SPH fluid scenes (JSON files or built-in ones), write PLY frames and per-step
+//! `sph`: run SPH fluid scenes (JSON files or built-in ones), write PLY or VTK frames and per-step
 //! statistics, list and print the built-in scenes, and benchmark the DFSPH step.
 
 mod bench;
@@ -28,7 +28,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scene: write PLY frames, stats.csv and the resolved scene.json.
+    /// Run a scene: write PLY or VTK frames, stats.csv and the resolved scene.json.
     Run(run::RunArgs),
     /// List the built-in scenes.
     Scenes,

@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::IoError;
-use crate::fs::{read_file, write_file_atomic};
+use crate::fs::write_file_atomic;
 use crate::xml::{self, TagKind};
 
 /// One data set of a collection: a frame file and its simulated time.
@@ -166,12 +166,7 @@ pub fn write_pvd(path: impl AsRef<Path>, entries: &[PvdEntry]) -> Result<(), IoE
 /// reason if it is not a collection (not XML of that shape, a data set without `file` or
 /// with a `timestep` that is not a number).
 pub fn read_pvd(path: impl AsRef<Path>) -> Result<Vec<PvdEntry>, IoError> {
-    let path = path.as_ref();
-    let bytes = read_file(path)?;
-    parse(&bytes).map_err(|reason| IoError::Vtk {
-        path: path.to_path_buf(),
-        reason,
-    })
+    xml::read_vtk_file(path.as_ref(), parse)
 }
 
 fn parse(bytes: &[u8]) -> Result<Vec<PvdEntry>, String> {

@@ -7,8 +7,9 @@
 //! - `PointData`: `velocity` (3 components, the active vectors), `density` (the active
 //!   scalars), `pressure`, the extra scalar fields in their order, `id` (`UInt32`) and, where
 //!   present, `material` (`Int32`);
-//! - `Cells`: one poly-vertex cell (VTK type 2) holding every point, so that ParaView draws the
-//!   particles in every representation and its filters see one cell; no cell without points;
+//! - `Cells`: one vertex cell (VTK type 1) per point, so that ParaView draws the particles in
+//!   every representation and readers built on meshio (Blender's Sequence Loader) know the
+//!   cells; connectivity and offsets as `Int64`, types as `UInt8`;
 //! - `FieldData`: `TimeValue`, the simulated time, which ParaView reads as the time of a file
 //!   opened on its own.
 //!
@@ -26,7 +27,7 @@ use std::path::Path;
 
 use sph_kernels::math::{Real, Vector};
 
-use crate::fs::{read_file, write_atomic};
+use crate::fs::write_atomic;
 use crate::xml::{self, Tag, TagKind};
 use crate::{Frame, IoError};
 
@@ -44,8 +45,8 @@ const REAL_TYPE: &str = if size_of::<Real>() == 8 {
     "Float32"
 };
 
-/// VTK cell type of a poly-vertex.
-const VTK_POLY_VERTEX: u8 = 2;
+/// VTK cell type of a vertex.
+const VTK_VERTEX: u8 = 1;
 
 /// The values of one array to be written.
 enum Values<'a> {
@@ -55,10 +56,17 @@ enum Values<'a> {
     /// Material indices, widened to `Int32`.
     Materials(&'a [u16]),
     Float64(f64),
-    /// `0, 1, ..., n - 1` as `Int64` (the connectivity of the poly-vertex).
-    Range(usize),
-    Int64(i64),
-    UInt8(u8),
+    /// `first, first + 1, ..., first + n - 1` as `Int64` (connectivity and offsets of the
+    /// vertex cells).
+    Range {
+        first: i64,
+        n: usize,
+    },
+    /// `n` times the same `UInt8` (the cell types).
+    Repeat {
+        value: u8,
+        n: usize,
+    },
 }
 
 impl Values<'_> {
@@ -68,8 +76,8 @@ impl Values<'_> {
             Values::UInt32(_) => "UInt32",
             Values::Materials(_) => "Int32",
             Values::Float64(_) => "Float64",
-            Values::Range(_) | Values::Int64(_) => "Int64",
-            Values::UInt8(_) => "UInt8",
+            Values::Range { .. } => "Int64",
+            Values::Repeat { .. } => "UInt8",
         }
     }
 
@@ -79,9 +87,9 @@ impl Values<'_> {
             Values::Vectors(v) => v.len() * 3 * size_of::<Real>(),
             Values::UInt32(v) => v.len() * 4,
             Values::Materials(v) => v.len() * 4,
-            Values::Float64(_) | Values::Int64(_) => 8,
-            Values::Range(n) => n * 8,
-            Values::UInt8(_) => 1,
+            Values::Float64(_) => 8,
+            Values::Range { n, .. } => n * 8,
+            Values::Repeat { n, .. } => *n,
         };
         bytes as u64
     }
@@ -99,9 +107,10 @@ impl Values<'_> {
                 .iter()
                 .try_for_each(|&x| out.write_all(&i32::from(x).to_le_bytes())),
             Values::Float64(x) => out.write_all(&x.to_le_bytes()),
-            Values::Range(n) => (0..*n as i64).try_for_each(|i| out.write_all(&i.to_le_bytes())),
-            Values::Int64(x) => out.write_all(&x.to_le_bytes()),
-            Values::UInt8(x) => out.write_all(&[*x]),
+            Values::Range { first, n } => {
+                (0..*n as i64).try_for_each(|i| out.write_all(&(first + i).to_le_bytes()))
+            }
+            Values::Repeat { value, n } => (0..*n).try_for_each(|_| out.write_all(&[*value])),
         }
     }
 }
@@ -154,15 +163,17 @@ impl<'a> Layout<'a> {
         if let Some(material) = frame.material {
             point_data.push(Array::new("material", Values::Materials(material)));
         }
-        let cells = if n == 0 {
-            Vec::new()
-        } else {
-            vec![
-                Array::new("connectivity", Values::Range(n)),
-                Array::new("offsets", Values::Int64(n as i64)),
-                Array::new("types", Values::UInt8(VTK_POLY_VERTEX)),
-            ]
-        };
+        let cells = vec![
+            Array::new("connectivity", Values::Range { first: 0, n }),
+            Array::new("offsets", Values::Range { first: 1, n }),
+            Array::new(
+                "types",
+                Values::Repeat {
+                    value: VTK_VERTEX,
+                    n,
+                },
+            ),
+        ];
         Layout {
             field: vec![Array::new(TIME_VALUE, Values::Float64(frame.time))],
             point_data,
@@ -208,8 +219,7 @@ impl<'a> Layout<'a> {
         section(&mut h, &self.field, Some(1));
         h.push_str("    </FieldData>\n");
         h.push_str(&format!(
-            "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{}\">\n",
-            usize::from(n > 0)
+            "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n"
         ));
         h.push_str(&format!(
             "    <PointData Scalars=\"density\" Vectors=\"{VTU_VELOCITY}\">\n"
@@ -341,12 +351,7 @@ impl VtuData {
 /// [`IoError::Io`] if the file cannot be read, [`IoError::Vtk`] naming the file, the element
 /// or array and the reason otherwise.
 pub fn read_vtu(path: impl AsRef<Path>) -> Result<VtuData, IoError> {
-    let path = path.as_ref();
-    let bytes = read_file(path)?;
-    parse(&bytes).map_err(|reason| IoError::Vtk {
-        path: path.to_path_buf(),
-        reason,
-    })
+    xml::read_vtk_file(path.as_ref(), parse)
 }
 
 /// Where an array of the file belongs.

@@ -3,6 +3,22 @@
 //! [`crate::write_vtu`] and [`crate::PvdWriter`] write, with errors that say what is wrong.
 
 use std::borrow::Cow;
+use std::path::Path;
+
+use crate::IoError;
+use crate::fs::read_file;
+
+/// Reads the VTK file `path` with `parse`; its errors become [`IoError::Vtk`] naming `path`.
+pub(crate) fn read_vtk_file<T>(
+    path: &Path,
+    parse: impl FnOnce(&[u8]) -> Result<T, String>,
+) -> Result<T, IoError> {
+    let bytes = read_file(path)?;
+    parse(&bytes).map_err(|reason| IoError::Vtk {
+        path: path.to_path_buf(),
+        reason,
+    })
+}
 
 /// How a tag opens or closes an element.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

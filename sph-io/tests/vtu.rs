@@ -121,15 +121,16 @@ fn a_frame_with_every_field_kind_reads_back_exactly() {
     let expected: Vec<f64> = material.iter().map(|&m| f64::from(m)).collect();
     assert_eq!(materials.values, expected);
 
-    // One poly-vertex cell holding every point in order.
-    assert_eq!(data.cell_count, 1);
+    // One vertex cell per point, in order.
+    assert_eq!(data.cell_count, n);
     let connectivity: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let offsets: Vec<f64> = (1..=n).map(|i| i as f64).collect();
     assert_eq!(
         data.cell_array("connectivity").unwrap().values,
         connectivity
     );
-    assert_eq!(data.cell_array("offsets").unwrap().values, [n as f64]);
-    assert_eq!(data.cell_array("types").unwrap().values, [2.0]);
+    assert_eq!(data.cell_array("offsets").unwrap().values, offsets);
+    assert_eq!(data.cell_array("types").unwrap().values, vec![1.0; n]);
 }
 
 #[test]
@@ -144,7 +145,7 @@ fn the_header_is_what_paraview_reads() {
         &[
             "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">",
             "<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"appended\" offset=\"0\"/>",
-            "<Piece NumberOfPoints=\"2\" NumberOfCells=\"1\">",
+            "<Piece NumberOfPoints=\"2\" NumberOfCells=\"2\">",
             "<PointData Scalars=\"density\" Vectors=\"velocity\">",
             "Name=\"velocity\" NumberOfComponents=\"3\" format=\"appended\" offset=\"16\"/>",
             "<AppendedData encoding=\"raw\">",
@@ -154,13 +155,14 @@ fn the_header_is_what_paraview_reads() {
 }
 
 #[test]
-fn an_empty_frame_has_no_cell() {
+fn an_empty_frame_reads_back_empty() {
     let dir = TempDir::new("vtu_empty");
     let path = dir.join("empty.vtu");
     write_vtu(&path, &Frame::new(2.0, &[], &[], &[], &[], &[])).unwrap();
     let data = read_vtu(&path).unwrap();
     assert_eq!((data.point_count, data.cell_count), (0, 0));
-    assert!(data.points.is_empty() && data.cells.is_empty());
+    assert!(data.points.is_empty());
+    assert!(data.cells.iter().all(|c| c.values.is_empty()));
     assert_eq!(data.time, Some(2.0));
 }
 
