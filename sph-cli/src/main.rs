@@ -1,6 +1,6 @@
-//! `sph`: run SPH fluid scenes (JSON files or built-in ones), write PLY frames and per-step
-//! statistics, list and print the built-in scenes, benchmark the DFSPH step, and draw runs as
-//! PNG pictures and plots.
+//! `sph`: run SPH fluid scenes (JSON files or built-in ones), write PLY or VTK frames and
+//! per-step statistics, list and print the built-in scenes, benchmark the DFSPH step, and draw
+//! runs as PNG pictures and plots.
 
 mod bench;
 mod check;
@@ -23,7 +23,8 @@ use sph_sim::scenes;
 
 /// Run SPH fluid simulations: DFSPH or WCSPH, scenes from JSON files or built in.
 ///
-/// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame),
+/// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame; with
+/// `--format vtk` frame_00000.vtu and OUT/frames.pvd),
 /// OUT/stats.csv (one row per step) and OUT/scene.json (the fully resolved scene, runnable
 /// again with `sph run OUT/scene.json --overwrite`).
 ///
@@ -38,7 +39,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scene: write PLY frames, stats.csv and the resolved scene.json.
+    /// Run a scene: write PLY or VTK frames, stats.csv and the resolved scene.json.
     Run(run::RunArgs),
     /// Validate a scene and show what it would simulate (particles, memory, materials,
     /// pipeline, time step) without running it.
@@ -74,6 +75,28 @@ impl Solver {
         match self {
             Solver::Dfsph => "dfsph",
             Solver::Wcsph => "wcsph",
+        }
+    }
+}
+
+/// Frame formats selectable on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FrameFormatArg {
+    /// Binary PLY, frames/frame_00000.ply (Houdini, Blender, ParaView).
+    #[default]
+    Ply,
+    /// VTK XML frames/frame_00000.vtu and the series frames.pvd (ParaView).
+    Vtk,
+    /// Both side by side.
+    Both,
+}
+
+impl From<FrameFormatArg> for sph_sim::FrameFormat {
+    fn from(format: FrameFormatArg) -> Self {
+        match format {
+            FrameFormatArg::Ply => Self::Ply,
+            FrameFormatArg::Vtk => Self::Vtk,
+            FrameFormatArg::Both => Self::Both,
         }
     }
 }

@@ -42,9 +42,17 @@ pub fn check(out: &Path, overwrite: bool) -> Result<()> {
     )
 }
 
-/// Removes `frame_NNNNN.ply` files of an earlier run from `OUT/frames`, so that the folder
-/// holds the frames of this run only; returns how many.
+/// Removes `frame_NNNNN.ply` and `.vtu` files of an earlier run from `OUT/frames` (and its
+/// `OUT/frames.pvd`), so that the folder holds the frames of this run only; returns how many
+/// frames.
 pub fn remove_old_frames(out: &Path) -> Result<usize> {
+    let series = out.join(sph_sim::recording::PVD_FILE);
+    match std::fs::remove_file(&series) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(e).with_context(|| format!("{}: cannot remove", series.display()));
+        }
+        _ => {}
+    }
     let dir = out.join("frames");
     let entries = match std::fs::read_dir(&dir) {
         Ok(entries) => entries,
@@ -56,11 +64,7 @@ pub fn remove_old_frames(out: &Path) -> Result<usize> {
         let entry = entry.with_context(|| format!("{}: cannot list", dir.display()))?;
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        let is_frame = name
-            .strip_prefix("frame_")
-            .and_then(|s| s.strip_suffix(".ply"))
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
-        if is_frame {
+        if sph_sim::recording::is_frame_file_name(name) {
             let path = entry.path();
             std::fs::remove_file(&path).with_context(|| {
                 format!(

@@ -41,13 +41,24 @@ pub struct RunArgs {
     #[arg(long, value_enum, value_name = "SOLVER")]
     pub solver: Option<Solver>,
 
-    /// Write no PLY frames, only stats.csv and scene.json.
+    /// Write no frames, only stats.csv and scene.json.
     #[arg(long)]
     pub no_frames: bool,
 
     /// Redraw OUT/preview.png (particles coloured by speed) at every frame.
     #[arg(long)]
     pub preview: bool,
+
+    /// Frame format: ply (frames/frame_00000.ply), vtk (frames/frame_00000.vtu and the
+    /// ParaView series frames.pvd) or both.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "FORMAT",
+        default_value = "ply",
+        conflicts_with = "no_frames"
+    )]
+    pub format: crate::FrameFormatArg,
 
     /// Write into an output folder that is not empty: the frames of the earlier run there are
     /// removed, stats.csv and scene.json replaced.
@@ -122,7 +133,8 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
     let write_frames = !args.no_frames;
     // A folder that passed the check holds an earlier run only with --overwrite.
     let removed = output::remove_old_frames(&out)?;
-    let recorder = Recorder::create(&out, &sim, write_frames)?;
+    let recorder =
+        Recorder::create(&out, &sim, write_frames)?.with_frame_format(args.format.into())?;
     let fluid = sim.fluid().len() as u64;
     let boundary = sim.world().boundary.len() as u64;
     if args.verbose {
