@@ -32,6 +32,8 @@ fn run(dir: &Path, out: &Path, format: &str) {
         "--out",
         arg(out),
         "-q",
+        // The later run of a test goes into the folder of the earlier one.
+        "--overwrite",
     ];
     assert_success(&sph(dir, &args));
 }
