@@ -159,6 +159,60 @@ impl CsvWriter {
         Ok(writer)
     }
 
+    /// Continues the file `path` that a writer with the same `columns` wrote: keeps the header
+    /// and the first `rows` data rows, removes the rest, and appends after them (a resumed run
+    /// rewrites the rows after its checkpoint).
+    ///
+    /// # Errors
+    ///
+    /// [`IoError::CsvHeader`] if the file's header is not `columns`, [`IoError::Csv`] if it has
+    /// fewer than `rows` complete rows, [`IoError::Io`] if it cannot be read or written; all
+    /// name `path`.
+    pub fn resume<S: AsRef<str>>(
+        path: impl AsRef<Path>,
+        columns: &[S],
+        rows: usize,
+    ) -> Result<Self, IoError> {
+        let path = path.as_ref().to_path_buf();
+        let text = read_file(&path)?;
+        let columns: Vec<String> = columns.iter().map(|c| c.as_ref().to_string()).collect();
+        let header = columns.join(",");
+        let mut ends = text
+            .iter()
+            .enumerate()
+            .filter(|&(_, &b)| b == b'\n')
+            .map(|(i, _)| i + 1);
+        let header_end = ends.next().unwrap_or(text.len());
+        if text[..header_end].strip_suffix(b"\n") != Some(header.as_bytes()) {
+            return Err(IoError::CsvHeader {
+                path,
+                reason: format!("the header is not `{header}`, so the file cannot be continued"),
+            });
+        }
+        let keep = match rows {
+            0 => header_end,
+            _ => ends.nth(rows - 1).ok_or_else(|| IoError::Csv {
+                path: path.clone(),
+                line: 1 + rows,
+                reason: format!("the file has fewer than the {rows} complete rows to keep"),
+            })?,
+        };
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .map_err(|e| IoError::io(&path, "open the file", e))?;
+        file.set_len(keep as u64)
+            .and_then(|()| std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0)).map(|_| ()))
+            .map_err(|e| IoError::io(&path, "cut the file after the rows kept", e))?;
+        Ok(CsvWriter {
+            out: BufWriter::new(file),
+            line: 1 + rows,
+            buffer: String::new(),
+            columns,
+            path,
+        })
+    }
+
     /// The path written to.
     pub fn path(&self) -> &Path {
         &self.path

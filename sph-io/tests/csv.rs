@@ -276,3 +276,49 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn resume_keeps_the_first_rows_and_appends_after_them() {
+    let dir = TempDir::new("csv_resume");
+    let path = dir.join("stats.csv");
+    let row = |step: u64| [step.into(), (step as f64 * 0.5).into()];
+    let mut straight = CsvWriter::create(&path, &["step", "time"]).unwrap();
+    for step in 1..=5u64 {
+        straight.write_row(&row(step)).unwrap();
+    }
+    drop(straight);
+    let expected = fs::read(&path).unwrap();
+
+    // Rows 4 and 5 are cut and written again; a run resumed at step 3 ends up the same.
+    let mut resumed = CsvWriter::resume(&path, &["step", "time"], 3).unwrap();
+    assert_eq!(resumed.rows_written(), 3);
+    assert_eq!(fs::read_to_string(&path).unwrap().lines().count(), 4);
+    for step in 4..=5u64 {
+        resumed.write_row(&row(step)).unwrap();
+    }
+    drop(resumed);
+    assert_eq!(fs::read(&path).unwrap(), expected);
+
+    // From no row at all: only the header stays.
+    drop(CsvWriter::resume(&path, &["step", "time"], 0).unwrap());
+    assert_eq!(fs::read_to_string(&path).unwrap(), "step,time\n");
+}
+
+#[test]
+fn resume_refuses_another_header_or_too_few_rows() {
+    let dir = TempDir::new("csv_resume_errors");
+    let path = dir.join("stats.csv");
+    let mut csv = CsvWriter::create(&path, &["step", "time"]).unwrap();
+    csv.write_row(&[1u64.into(), 0.5f64.into()]).unwrap();
+    drop(csv);
+    let header = CsvWriter::resume(&path, &["step", "dt"], 1).unwrap_err();
+    assert!(matches!(header, IoError::CsvHeader { .. }), "{header}");
+    assert_contains_all(&header.to_string(), &["stats.csv", "step,dt"]);
+    let short = CsvWriter::resume(&path, &["step", "time"], 2).unwrap_err();
+    assert!(matches!(short, IoError::Csv { .. }), "{short}");
+    assert_contains_all(&short.to_string(), &["stats.csv", "2 complete rows"]);
+    let missing = CsvWriter::resume(dir.join("none.csv"), &["step"], 0).unwrap_err();
+    assert!(matches!(missing, IoError::Io { .. }), "{missing}");
+    // Nothing was cut by the refusals.
+    assert_eq!(fs::read_to_string(&path).unwrap(), "step,time\n1,0.5\n");
+}

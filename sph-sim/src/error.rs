@@ -64,6 +64,9 @@ pub enum SimError {
     /// Writing output failed.
     #[error(transparent)]
     Io(#[from] sph_io::IoError),
+    /// A checkpoint cannot be read, or belongs to another scene.
+    #[error(transparent)]
+    Checkpoint(#[from] crate::CheckpointError),
     /// A user stage or callback failed.
     #[error("{0}")]
     Other(String),

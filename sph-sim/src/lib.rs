@@ -9,6 +9,7 @@
 
 pub mod analytic;
 mod builder;
+pub mod checkpoint;
 mod error;
 pub mod recording;
 pub mod scene;
@@ -20,6 +21,7 @@ mod stats;
 mod world;
 
 pub use builder::SceneBuilder;
+pub use checkpoint::{Checkpoint, CheckpointError};
 pub use error::{InstabilityError, SceneError, SimError};
 pub use recording::Recorder;
 pub use scene::{Material, Scene};

@@ -1,5 +1,7 @@
 //! The [`Simulation`]: a world, a pipeline and a clock.
 
+use std::path::Path;
+
 use sph_kernels::math::{Real, Vector};
 use sph_solvers::{FluidParticles, Neighborhood};
 
@@ -9,7 +11,7 @@ use crate::stages::{
     NonPressureForces, Pipeline, PressureSolve, PressureStart, Rheology, StabilityCheck,
     StrainRate, TimeStepSelection, VelocityPrediction,
 };
-use crate::{RunSummary, SimError, StepStats, World};
+use crate::{Checkpoint, RunSummary, SimError, StepStats, World};
 
 /// Receives the steps and frames of a run (see [`Simulation::run`]).
 pub trait Observer {
@@ -113,6 +115,36 @@ impl Simulation {
         })
     }
 
+    /// The state between two steps, from which [`Simulation::from_checkpoint`] continues the
+    /// run bit for bit.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint::capture(&self.scene, &self.world, &self.pipeline, self.next_frame)
+    }
+
+    /// Writes [`Simulation::checkpoint`] to `path` atomically (see [`Checkpoint::write`]).
+    pub fn write_checkpoint(&self, path: &Path) -> Result<(), SimError> {
+        Ok(self.checkpoint().write(path)?)
+    }
+
+    /// The simulation of `scene` in the state of `checkpoint`, which must have been taken of
+    /// the same scene (only `end_time` may differ). Its next steps and frames are those the
+    /// checkpointed run would have made.
+    pub fn from_checkpoint(scene: &Scene, checkpoint: Checkpoint) -> Result<Self, SimError> {
+        let mut sim = Self::with_origin(scene, checkpoint.origin())?;
+        sim.next_frame = checkpoint.restore(scene, &mut sim.world, &mut sim.pipeline)?;
+        Ok(sim)
+    }
+
+    /// [`Simulation::from_checkpoint`] with the checkpoint file at `path`.
+    pub fn resume(scene: &Scene, path: &Path) -> Result<Self, SimError> {
+        Self::from_checkpoint(scene, Checkpoint::read(path)?)
+    }
+
+    /// The frame the next frame time will write (1 after the initial frame 0).
+    pub fn next_frame(&self) -> usize {
+        self.next_frame
+    }
+
     /// Names of the materials whose mean viscosity and shear rate each step records
     /// ([`StepStats::materials`], columns of `stats.csv`): every material of a scene with a
     /// shear-dependent viscosity, none otherwise.
@@ -151,9 +183,11 @@ impl Simulation {
         let mut summary = RunSummary::default();
         let frame_dt = 1.0 / self.scene.fps;
         let tolerance = 1e-9 * frame_dt;
+        // `next_frame` moves on before the observer sees a frame, so that a checkpoint written
+        // there resumes after it.
         if self.next_frame == 0 {
-            observer.on_frame(self, 0)?;
             self.next_frame = 1;
+            observer.on_frame(self, 0)?;
         }
         while self.world.time < end_time - tolerance {
             self.world.next_stop = Some(end_time.min(self.next_frame as Real * frame_dt));
@@ -163,8 +197,8 @@ impl Simulation {
             summary.add(&self.last);
             observer.on_step(self, &self.last)?;
             while self.world.time >= self.next_frame as Real * frame_dt - tolerance {
-                observer.on_frame(self, self.next_frame)?;
                 self.next_frame += 1;
+                observer.on_frame(self, self.next_frame - 1)?;
             }
         }
         Ok(summary)

@@ -7,7 +7,7 @@
 use sph_kernels::math::{Real, Vector};
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_neighbors::{CompactHashGrid, morton_permutation};
-use sph_solvers::{Neighborhood, compute_density, parallel};
+use sph_solvers::{Neighborhood, SavedState, StateError, compute_density, parallel};
 
 use crate::{InstabilityError, SimError, StepStats, World};
 
@@ -21,11 +21,24 @@ fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> 
 }
 
 /// One stage of the time step.
+///
+/// State a stage keeps between steps (anything in `self` that the next step reads) must be in
+/// a checkpoint: such a stage implements [`Stage::save_state`] and [`Stage::restore_state`].
+/// Caches that the stage rebuilds from the world before reading them are not state.
 pub trait Stage: Send {
     /// Name, used for timing reports and to address the stage in the pipeline.
     fn name(&self) -> &'static str;
     /// Runs the stage on the world, recording what it measured in `stats`.
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError>;
+    /// The state the stage carries from one step into the next, for a checkpoint. Stages
+    /// without such state keep the default, which saves nothing.
+    fn save_state(&self) -> SavedState {
+        SavedState::new()
+    }
+    /// Restores what [`Stage::save_state`] returned. The default accepts only an empty state.
+    fn restore_state(&mut self, state: SavedState) -> Result<(), StateError> {
+        state.finish()
+    }
 }
 
 /// An ordered list of stages.
@@ -96,6 +109,39 @@ impl Pipeline {
         Some(self.stages.remove(i))
     }
 
+    /// Every stage's name and saved state, in order (for a checkpoint).
+    pub(crate) fn save_states(&self) -> Vec<(String, SavedState)> {
+        self.stages
+            .iter()
+            .map(|s| (s.name().to_string(), s.save_state()))
+            .collect()
+    }
+
+    /// Restores the states [`Pipeline::save_states`] returned: the stage names must be this
+    /// pipeline's, in order. On error, names the stage and what is wrong.
+    pub(crate) fn restore_states(
+        &mut self,
+        states: Vec<(String, SavedState)>,
+    ) -> Result<(), (String, String)> {
+        let saved: Vec<&str> = states.iter().map(|(n, _)| n.as_str()).collect();
+        if saved != self.names() {
+            return Err((
+                "pipeline".into(),
+                format!(
+                    "the checkpoint's stages are {}, this simulation's are {}",
+                    saved.join(" > "),
+                    self.names().join(" > ")
+                ),
+            ));
+        }
+        for (stage, (name, state)) in self.stages.iter_mut().zip(states) {
+            stage
+                .restore_state(state)
+                .map_err(|e| (format!("stage `{name}`"), e.to_string()))?;
+        }
+        Ok(())
+    }
+
     /// Runs every stage once, timing each.
     pub(crate) fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
         stats.stage_seconds.clear();
@@ -112,7 +158,9 @@ impl Pipeline {
 
 /// Rebuilds the fluid grid and finds fluid-fluid neighbours, the mirror images of the fluid
 /// across container faces and their fluid neighbours, and the fluid-boundary neighbours; every
-/// `reorder_interval` steps it first sorts the particles along a Morton curve.
+/// `reorder_interval` steps it first sorts the particles along a Morton curve. Its grids are
+/// caches, rebuilt from the positions in every step, and the reordering follows the step
+/// number: the stage has no state to save.
 pub struct NeighborSearch {
     reorder_interval: u32,
     fluid_grid: Option<CompactHashGrid>,
@@ -349,6 +397,15 @@ impl TimeStepSelection {
 impl Stage for TimeStepSelection {
     fn name(&self) -> &'static str {
         "time-step"
+    }
+
+    fn save_state(&self) -> SavedState {
+        SavedState::new().with("chosen", vec![self.chosen])
+    }
+
+    fn restore_state(&mut self, mut state: SavedState) -> Result<(), StateError> {
+        self.chosen = state.take_number("chosen")?;
+        state.finish()
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {

@@ -29,7 +29,7 @@ pub enum SolverError {
     #[error("fluid field `{field}` has {len} entries, expected {expected}")]
     FieldLength {
         /// The field.
-        field: &'static str,
+        field: String,
         /// Its length.
         len: usize,
         /// The particle count.

@@ -1,5 +1,7 @@
 //! Storage of fluid particles: public structure-of-arrays `Vec`s.
 
+use std::borrow::Cow;
+
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
@@ -11,8 +13,8 @@ use crate::SolverError;
 /// their name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarField {
-    /// Name, also the PLY property name.
-    pub name: &'static str,
+    /// Name, also the PLY property name: a stage's constant, or read from a checkpoint.
+    pub name: Cow<'static, str>,
     /// One value per particle.
     pub values: Vec<Real>,
 }
@@ -90,7 +92,7 @@ impl FluidParticles {
     /// Checks that every field has one entry per particle.
     pub fn check_lengths(&self) -> Result<(), SolverError> {
         let n = self.len();
-        let fields: [(&'static str, usize); 9] = [
+        let fields: [(&str, usize); 9] = [
             ("id", self.id.len()),
             ("material", self.material.len()),
             ("velocity", self.velocity.len()),
@@ -101,13 +103,14 @@ impl FluidParticles {
             ("rest_density", self.rest_density.len()),
             ("viscosity", self.viscosity.len()),
         ];
-        for (field, len) in fields
-            .into_iter()
-            .chain(self.scalars.iter().map(|f| (f.name, f.values.len())))
-        {
+        for (field, len) in fields.into_iter().chain(
+            self.scalars
+                .iter()
+                .map(|f| (f.name.as_ref(), f.values.len())),
+        ) {
             if len != n {
                 return Err(SolverError::FieldLength {
-                    field,
+                    field: field.to_string(),
                     len,
                     expected: n,
                 });
@@ -131,7 +134,7 @@ impl FluidParticles {
             Some(i) => i,
             None => {
                 self.scalars.push(ScalarField {
-                    name,
+                    name: Cow::Borrowed(name),
                     values: vec![initial; n],
                 });
                 self.scalars.len() - 1

@@ -15,6 +15,7 @@ mod fluid;
 mod neighborhood;
 pub mod parallel;
 mod pressure;
+mod saved_state;
 pub mod strain_rate;
 mod timestep;
 mod viscosity;
@@ -25,6 +26,7 @@ pub use error::SolverError;
 pub use fluid::{FluidParticles, ScalarField};
 pub use neighborhood::{Neighborhood, PairKernel};
 pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};
+pub use saved_state::{SavedState, StateError};
 pub use timestep::TimeStepping;
 pub use viscosity::{
     ArtificialViscosity, ExplicitViscosity, PairMean, ViscosityReport, ViscositySolver,

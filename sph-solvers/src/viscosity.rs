@@ -4,7 +4,7 @@ use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
 use crate::parallel::CHUNK;
-use crate::{FluidParticles, SolverError, StepContext};
+use crate::{FluidParticles, SavedState, SolverError, StateError, StepContext};
 
 /// Outcome of one viscosity solver call.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -52,6 +52,19 @@ pub trait ViscositySolver: Send {
     /// particle `perm[k]` (see `FluidParticles::permute`). Solvers without such state keep the
     /// default, which does nothing.
     fn reorder(&mut self, _perm: &[u32]) {}
+
+    /// The state the solver carries from one step into the next (an implicit solver's warm
+    /// start), for a checkpoint; the default saves nothing. What is recomputed in every call
+    /// before it is read (the explicit solver's largest diagonal) is not state.
+    fn save_state(&self) -> SavedState {
+        SavedState::new()
+    }
+
+    /// Restores what [`ViscositySolver::save_state`] returned, for `particles` fluid particles
+    /// in the order they had when it was saved. The default accepts only an empty state.
+    fn restore_state(&mut self, state: SavedState, _particles: usize) -> Result<(), StateError> {
+        state.finish()
+    }
 }
 
 /// How fluid particles rub against walls.

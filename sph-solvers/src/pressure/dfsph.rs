@@ -7,7 +7,7 @@ use super::{
     PressureSolver, SolveReport, boundary_force, check_finite, fit, gather, ghost_body_pressure,
 };
 use crate::parallel::{CHUNK, deterministic_sum, fill_pairs};
-use crate::{FluidParticles, SolverError, StepContext};
+use crate::{FluidParticles, SavedState, SolverError, StateError, StepContext};
 
 /// Fraction of the previous step's pressure the constant-density solve starts from. The warm
 /// start acts as memory (an integral term) in the loop between pressure and density: with the
@@ -687,6 +687,19 @@ impl PressureSolver for Dfsph {
     fn reorder(&mut self, perm: &[u32]) {
         gather(&mut self.kappa, perm);
         gather(&mut self.kappa_v, perm);
+    }
+
+    /// The two warm starts; everything else is recomputed in every step before it is read.
+    fn save_state(&self) -> SavedState {
+        SavedState::new()
+            .with("kappa", self.kappa.clone())
+            .with("kappa_v", self.kappa_v.clone())
+    }
+
+    fn restore_state(&mut self, mut state: SavedState, particles: usize) -> Result<(), StateError> {
+        self.kappa = state.take_per_particle("kappa", particles)?;
+        self.kappa_v = state.take_per_particle("kappa_v", particles)?;
+        state.finish()
     }
 
     fn boundary_force(&self) -> Vector {

@@ -8,7 +8,7 @@ pub use wcsph::{Wcsph, WcsphParams};
 
 use sph_kernels::math::{Real, Vector};
 
-use crate::{FluidParticles, SolverError, StepContext};
+use crate::{FluidParticles, SavedState, SolverError, StateError, StepContext};
 
 /// Outcome of one solver call.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -30,7 +30,8 @@ pub struct SolveReport {
 ///    enforces the rest density; WCSPH adds its pressure acceleration).
 ///
 /// Solvers keep per-particle state (warm starts) that must follow particle reordering, hence
-/// [`PressureSolver::reorder`].
+/// [`PressureSolver::reorder`], and that a checkpoint must hold, hence
+/// [`PressureSolver::save_state`] and [`PressureSolver::restore_state`].
 pub trait PressureSolver: Send {
     /// Short name for statistics and logs (`"dfsph"`, `"wcsph"`).
     fn name(&self) -> &'static str;
@@ -55,6 +56,18 @@ pub trait PressureSolver: Send {
 
     /// Reorders per-particle state: new index `k` takes old index `perm[k]`.
     fn reorder(&mut self, perm: &[u32]);
+
+    /// The state the solver carries from one step into the next (warm starts), for a
+    /// checkpoint. Solvers without such state keep the default, which saves nothing.
+    fn save_state(&self) -> SavedState {
+        SavedState::new()
+    }
+
+    /// Restores what [`PressureSolver::save_state`] returned, for `particles` fluid particles
+    /// in the order they had when it was saved. The default accepts only an empty state.
+    fn restore_state(&mut self, state: SavedState, _particles: usize) -> Result<(), StateError> {
+        state.finish()
+    }
 
     /// Total pressure force (N) the fluid exerted on the boundary particles in the last step.
     fn boundary_force(&self) -> Vector;
