@@ -5,6 +5,7 @@ mod bench;
 mod format;
 mod load;
 mod report;
+mod resume;
 mod run;
 
 use std::process::ExitCode;
@@ -17,7 +18,8 @@ use sph_sim::scenes;
 ///
 /// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame),
 /// OUT/stats.csv (one row per step) and OUT/scene.json (the fully resolved scene, runnable
-/// again with `sph run OUT/scene.json`).
+/// again with `sph run OUT/scene.json`); with `--checkpoint-every N` also OUT/checkpoint.bin,
+/// from which `sph resume OUT` continues the run.
 #[derive(Debug, Parser)]
 #[command(name = "sph", version, propagate_version = true)]
 struct Cli {
@@ -29,6 +31,8 @@ struct Cli {
 enum Command {
     /// Run a scene: write PLY frames, stats.csv and the resolved scene.json.
     Run(run::RunArgs),
+    /// Continue a run from OUT/checkpoint.bin: frames and stats.csv go on where it was taken.
+    Resume(resume::ResumeArgs),
     /// List the built-in scenes.
     Scenes,
     /// Print a built-in scene as JSON, a starting point for a scene file of your own.
@@ -135,6 +139,10 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Run(args) => {
             init_threads(args.threads)?;
             run::run(&args)
+        }
+        Command::Resume(args) => {
+            init_threads(args.threads)?;
+            resume::resume(&args)
         }
         Command::Scenes => {
             list_scenes();

@@ -43,6 +43,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_frames: bool,
 
+    /// Write OUT/checkpoint.bin every N frames and at the end of the run, replacing the one
+    /// before; `sph resume OUT` continues from it.
+    #[arg(long, value_name = "N", value_parser = crate::step_count)]
+    pub checkpoint_every: Option<u64>,
+
     /// No progress bar and no report: only errors and the final one-line result.
     #[arg(short, long, conflicts_with = "verbose")]
     pub quiet: bool,
@@ -73,9 +78,9 @@ fn folder_name(name: &str) -> String {
     }
 }
 
-/// Removes `frame_NNNNN.ply` files of an earlier run from `OUT/frames`, so that the folder
-/// holds the frames of this run only.
-fn remove_old_frames(out: &Path) -> Result<usize> {
+/// Removes `frame_NNNNN.ply` files numbered `first` or later from `OUT/frames` (files of an
+/// earlier run), so that the folder holds the frames of this run only.
+pub(crate) fn remove_old_frames(out: &Path, first: usize) -> Result<usize> {
     let dir = out.join("frames");
     let entries = match std::fs::read_dir(&dir) {
         Ok(entries) => entries,
@@ -90,7 +95,8 @@ fn remove_old_frames(out: &Path) -> Result<usize> {
         let is_frame = name
             .strip_prefix("frame_")
             .and_then(|s| s.strip_suffix(".ply"))
-            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+            .filter(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+            .is_some_and(|n| n.parse::<usize>().map_or(true, |k| k >= first));
         if is_frame {
             let path = entry.path();
             std::fs::remove_file(&path).with_context(|| {
@@ -220,11 +226,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .unwrap_or_else(|| Path::new("out").join(folder_name(&scene.name)));
     let write_frames = !args.no_frames;
     let removed = if write_frames {
-        remove_old_frames(&out)?
+        remove_old_frames(&out, 0)?
     } else {
         0
     };
-    let recorder = Recorder::create(&out, &sim, write_frames)?;
+    let every = args.checkpoint_every.map(|n| n as usize);
+    let recorder = Recorder::create(&out, &sim, write_frames)?.checkpoint_every(every);
     let fluid = sim.fluid().len() as u64;
     let boundary = sim.world().boundary.len() as u64;
     if args.verbose {
@@ -244,8 +251,42 @@ pub fn run(args: &RunArgs) -> Result<()> {
             out.display()
         );
     }
+    let shown = Shown {
+        out: &out,
+        write_frames,
+        quiet: args.quiet,
+        verbose: args.verbose,
+        checkpoints: every.is_some(),
+        wall,
+    };
+    execute(&mut sim, recorder, &shown)
+}
+
+/// How a run is shown and what it writes besides the recorder's files.
+pub(crate) struct Shown<'a> {
+    pub out: &'a Path,
+    pub write_frames: bool,
+    pub quiet: bool,
+    pub verbose: bool,
+    /// Write a checkpoint at the end of the run.
+    pub checkpoints: bool,
+    /// When the command started.
+    pub wall: Instant,
+}
+
+/// Runs `sim` to its scene's end time with `recorder` and a progress bar, then reports.
+pub(crate) fn execute(sim: &mut Simulation, recorder: Recorder, shown: &Shown) -> Result<()> {
+    let Shown {
+        out,
+        write_frames,
+        wall,
+        ..
+    } = *shown;
+    let scene = sim.scene().clone();
+    let fluid = sim.fluid().len() as u64;
+    let boundary = sim.world().boundary.len() as u64;
     let end_time = scene.end_time;
-    let mut progress = Progress::new(recorder, crate::real(end_time), !args.quiet);
+    let mut progress = Progress::new(recorder, crate::real(end_time), !shown.quiet);
     let result = sim.run(end_time, &mut progress);
     progress.clear();
     let frames = progress.recorder.frames_written();
@@ -271,21 +312,24 @@ pub fn run(args: &RunArgs) -> Result<()> {
             scene.name, progress.last_time
         )
     })?;
+    if shown.checkpoints {
+        progress.recorder.write_checkpoint(sim)?;
+    }
     let wall = wall.elapsed();
     let result = RunResult {
-        sim: &sim,
+        sim,
         summary: &summary,
         fluid,
         boundary,
         frames,
         write_frames,
-        out: &out,
+        out,
         wall,
     };
-    if args.quiet {
+    if shown.quiet {
         result.print_line();
     } else {
-        result.print_report(&progress.stages, args.verbose);
+        result.print_report(&progress.stages, shown.verbose);
     }
     Ok(())
 }

@@ -130,9 +130,17 @@ impl Simulation {
     /// the same scene (only `end_time` may differ). Its next steps and frames are those the
     /// checkpointed run would have made.
     pub fn from_checkpoint(scene: &Scene, checkpoint: Checkpoint) -> Result<Self, SimError> {
-        let mut sim = Self::with_origin(scene, checkpoint.origin())?;
-        sim.next_frame = checkpoint.restore(scene, &mut sim.world, &mut sim.pipeline)?;
+        let mut sim = Self::new(scene)?;
+        sim.restore(checkpoint)?;
         Ok(sim)
+    }
+
+    /// Puts this simulation into the state of `checkpoint`, which must have been taken of this
+    /// simulation's scene (only `end_time` may differ). On error the simulation may be left
+    /// partly restored: build it anew before running it.
+    pub fn restore(&mut self, checkpoint: Checkpoint) -> Result<(), SimError> {
+        self.next_frame = checkpoint.restore(&self.scene, &mut self.world, &mut self.pipeline)?;
+        Ok(())
     }
 
     /// [`Simulation::from_checkpoint`] with the checkpoint file at `path`.
