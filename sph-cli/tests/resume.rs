@@ -55,28 +55,27 @@ fn run_ok(dir: &Path, args: &[&str]) -> String {
     stdout(&out)
 }
 
+/// `sph run SCENE -q --out OUT` with `extra` arguments.
+fn run_scene(dir: &Path, scene: &Path, out: &Path, extra: &[&str]) {
+    let mut args = vec!["run", arg(scene), "-q", "--out", arg(out)];
+    args.extend_from_slice(extra);
+    run_ok(dir, &args);
+}
+
 #[test]
 fn a_resumed_run_writes_the_frames_and_stats_of_a_straight_run() {
     let dir = scratch("resume");
     let scene = write_scene(&dir, "dam.json", &small_dam_break());
     let straight = dir.join("straight");
-    run_ok(&dir, &["run", arg(&scene), "-q", "--out", arg(&straight)]);
+    run_scene(&dir, &scene, &straight, &[]);
 
     // Stopped at 0.04 s (a checkpoint at frame 2 and at the end), resumed to the end.
     let resumed = dir.join("resumed");
-    run_ok(
+    run_scene(
         &dir,
-        &[
-            "run",
-            arg(&scene),
-            "-q",
-            "--out",
-            arg(&resumed),
-            "--end-time",
-            "0.04",
-            "--checkpoint-every",
-            "2",
-        ],
+        &scene,
+        &resumed,
+        &["--end-time", "0.04", "--checkpoint-every", "2"],
     );
     let checkpoint = resumed.join("checkpoint.bin");
     assert!(checkpoint.is_file());
@@ -133,64 +132,46 @@ fn bad_checkpoints_are_refused_naming_the_file() {
 
     let err = assert_failure(&sph(&dir, &["resume", arg(&out)]));
     assert!(err.contains("no such output folder"), "{err}");
-    run_ok(
-        &dir,
-        &[
-            "run",
-            arg(&scene),
-            "-q",
-            "--out",
-            arg(&out),
-            "--end-time",
-            "0.02",
-        ],
-    );
+    run_scene(&dir, &scene, &out, &["--end-time", "0.02"]);
     let err = assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]));
     assert!(err.contains("checkpoint.bin: not found"), "{err}");
     assert!(err.contains("--checkpoint-every"), "{err}");
 
-    run_ok(
+    run_scene(
         &dir,
-        &[
-            "run",
-            arg(&scene),
-            "-q",
-            "--out",
-            arg(&out),
-            "--end-time",
-            "0.02",
-            "--checkpoint-every",
-            "1",
-        ],
+        &scene,
+        &out,
+        &["--end-time", "0.02", "--checkpoint-every", "1"],
     );
     let path = out.join("checkpoint.bin");
     let good = std::fs::read(&path).unwrap();
+    let refused = |bytes: &[u8]| {
+        std::fs::write(&path, bytes).unwrap();
+        assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]))
+    };
 
-    std::fs::write(&path, &good[..good.len() / 3]).unwrap();
-    let err = assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]));
+    let err = refused(&good[..good.len() / 3]);
     assert!(err.contains("checkpoint.bin: truncated"), "{err}");
-
-    std::fs::write(&path, b"frame_00000.ply is not a checkpoint").unwrap();
-    let err = assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]));
+    let err = refused(b"frame_00000.ply is not a checkpoint");
     assert!(
         err.contains("checkpoint.bin: not a checkpoint file"),
         "{err}"
     );
-
     let mut version = good.clone();
     version[8] = 99;
-    std::fs::write(&path, &version).unwrap();
-    let err = assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]));
+    let err = refused(&version);
     assert!(err.contains("checkpoint format version 99"), "{err}");
 
     // scene.json edited after the run: the checkpoint belongs to the scene it was taken of.
-    std::fs::write(&path, &good).unwrap();
     let mut other = small_dam_break();
     other["fps"] = serde_json::json!(50.0);
     write_scene(&out, "scene.json", &other);
-    let err = assert_failure(&sph(&dir, &["resume", arg(&out), "--end-time", "0.1"]));
+    let err = refused(&good);
     assert!(
-        err.contains("checkpoint.bin: the checkpoint belongs to another scene: fps: 100.0 in the checkpoint, 50.0 here"),
+        err.contains(
+            "checkpoint.bin: the checkpoint belongs to another scene: fps: 100.0 in the \
+             checkpoint, 50.0 here"
+        ),
         "{err}"
     );
 }

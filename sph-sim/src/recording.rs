@@ -25,20 +25,7 @@ impl Recorder {
     /// Creates the output folder and writes `scene.json`.
     pub fn create(out: &Path, sim: &Simulation, write_frames: bool) -> Result<Self, SimError> {
         sph_io::ensure_dir(out)?;
-        if write_frames {
-            sph_io::ensure_dir(out.join("frames"))?;
-        }
-        sph_io::write_json_pretty(out.join("scene.json"), sim.scene())?;
-        let materials = sim.tracked_materials();
-        let stats = CsvWriter::create(out.join("stats.csv"), &StepStats::columns(materials))?;
-        Ok(Self {
-            out: out.to_path_buf(),
-            stats,
-            materials: materials.len(),
-            frames_written: 0,
-            write_frames,
-            checkpoint_every: None,
-        })
+        Self::open(out, sim, write_frames, CsvWriter::create)
     }
 
     /// Continues the output of a run that `sim` was resumed from (see
@@ -46,13 +33,25 @@ impl Recorder {
     /// step and appends after them, rewrites `scene.json` (its end time may have changed);
     /// frames from the checkpoint's next frame on are written over.
     pub fn resume(out: &Path, sim: &Simulation, write_frames: bool) -> Result<Self, SimError> {
+        let rows = sim.steps() as usize;
+        Self::open(out, sim, write_frames, |path, columns| {
+            CsvWriter::resume(path, columns, rows)
+        })
+    }
+
+    /// Writes `scene.json` and opens `stats.csv` with `stats` (new, or continued).
+    fn open(
+        out: &Path,
+        sim: &Simulation,
+        write_frames: bool,
+        stats: impl FnOnce(PathBuf, &[String]) -> Result<CsvWriter, sph_io::IoError>,
+    ) -> Result<Self, SimError> {
         if write_frames {
             sph_io::ensure_dir(out.join("frames"))?;
         }
         sph_io::write_json_pretty(out.join("scene.json"), sim.scene())?;
         let materials = sim.tracked_materials();
-        let columns = StepStats::columns(materials);
-        let stats = CsvWriter::resume(out.join("stats.csv"), &columns, sim.steps() as usize)?;
+        let stats = stats(out.join("stats.csv"), &StepStats::columns(materials))?;
         Ok(Self {
             out: out.to_path_buf(),
             stats,
