@@ -13,6 +13,7 @@ mod preview;
 mod progress;
 mod render;
 mod report;
+mod resume;
 mod run;
 
 use std::process::ExitCode;
@@ -26,7 +27,8 @@ use sph_sim::scenes;
 /// `sph run` writes OUT/frames/frame_00000.ply and so on (binary PLY, one per frame; with
 /// `--format vtk` frame_00000.vtu and OUT/frames.pvd),
 /// OUT/stats.csv (one row per step) and OUT/scene.json (the fully resolved scene, runnable
-/// again with `sph run OUT/scene.json --overwrite`).
+/// again with `sph run OUT/scene.json --overwrite`); with `--checkpoint-every N` also
+/// OUT/checkpoint.bin, from which `sph resume OUT` continues the run.
 ///
 /// Exit status: 0 when done, 1 on an error, 2 on a usage error, 130 when Ctrl-C stopped a run
 /// (after a whole step, with its frames and stats.csv complete).
@@ -44,6 +46,8 @@ enum Command {
     /// Validate a scene and show what it would simulate (particles, memory, materials,
     /// pipeline, time step) without running it.
     Check(check::CheckArgs),
+    /// Continue a run from OUT/checkpoint.bin: frames and stats.csv go on where it was taken.
+    Resume(resume::ResumeArgs),
     /// List the built-in scenes.
     Scenes,
     /// Print a built-in scene as JSON, a starting point for a scene file of your own.
@@ -183,6 +187,13 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         Command::Check(args) => {
             check::run(&args)?;
             Ok(ExitCode::SUCCESS)
+        }
+        Command::Resume(args) => {
+            init_threads(args.threads)?;
+            Ok(match resume::resume(&args)? {
+                run::RunEnd::Completed => ExitCode::SUCCESS,
+                run::RunEnd::Interrupted => ExitCode::from(interrupt::EXIT_INTERRUPTED),
+            })
         }
         Command::Scenes => {
             list_scenes();

@@ -42,16 +42,19 @@ pub fn check(out: &Path, overwrite: bool) -> Result<()> {
     )
 }
 
-/// Removes `frame_NNNNN.ply` and `.vtu` files of an earlier run from `OUT/frames` (and its
-/// `OUT/frames.pvd`), so that the folder holds the frames of this run only; returns how many
-/// frames.
-pub fn remove_old_frames(out: &Path) -> Result<usize> {
+/// Removes the `frame_NNNNN.ply` and `.vtu` files numbered `first` or later from
+/// `OUT/frames` (files of an earlier run, or of a resumed run after its checkpoint), so that
+/// the folder holds the frames of this run only, and for a new run (`first` 0) also its
+/// `OUT/frames.pvd`; returns how many frames.
+pub fn remove_old_frames(out: &Path, first: usize) -> Result<usize> {
     let series = out.join(sph_sim::recording::PVD_FILE);
-    match std::fs::remove_file(&series) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            return Err(e).with_context(|| format!("{}: cannot remove", series.display()));
+    if first == 0 {
+        match std::fs::remove_file(&series) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(e).with_context(|| format!("{}: cannot remove", series.display()));
+            }
+            _ => {}
         }
-        _ => {}
     }
     let dir = out.join("frames");
     let entries = match std::fs::read_dir(&dir) {
@@ -64,7 +67,11 @@ pub fn remove_old_frames(out: &Path) -> Result<usize> {
         let entry = entry.with_context(|| format!("{}: cannot list", dir.display()))?;
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        if sph_sim::recording::is_frame_file_name(name) {
+        let number = name
+            .strip_prefix("frame_")
+            .and_then(|s| s.split('.').next())
+            .and_then(|n| n.parse::<usize>().ok());
+        if sph_sim::recording::is_frame_file_name(name) && number.is_none_or(|k| k >= first) {
             let path = entry.path();
             std::fs::remove_file(&path).with_context(|| {
                 format!(

@@ -68,6 +68,11 @@ pub struct RunArgs {
     #[command(flatten)]
     pub memory: MemoryLimit,
 
+    /// Write OUT/checkpoint.bin every N frames and at the end of the run, replacing the one
+    /// before; `sph resume OUT` continues from it.
+    #[arg(long, value_name = "N", value_parser = crate::step_count)]
+    pub checkpoint_every: Option<u64>,
+
     /// No progress (bar or log lines) and no report: only errors and the final one-line
     /// result.
     #[arg(short, long, conflicts_with = "verbose")]
@@ -132,9 +137,11 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
     let mut sim = Simulation::with_origin(&scene, &origin)?;
     let write_frames = !args.no_frames;
     // A folder that passed the check holds an earlier run only with --overwrite.
-    let removed = output::remove_old_frames(&out)?;
-    let recorder =
-        Recorder::create(&out, &sim, write_frames)?.with_frame_format(args.format.into())?;
+    let removed = output::remove_old_frames(&out, 0)?;
+    let every = args.checkpoint_every.map(|n| n as usize);
+    let recorder = Recorder::create(&out, &sim, write_frames)?
+        .with_frame_format(args.format.into())?
+        .checkpoint_every(every);
     let fluid = sim.fluid().len() as u64;
     let boundary = sim.world().boundary.len() as u64;
     if args.verbose {
@@ -143,6 +150,7 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
             println!("  (removed {removed} frames of an earlier run from the output folder)");
         }
     }
+    // Installed before the run is announced, so that a Ctrl-C from then on stops it cleanly.
     let interrupt = Interrupt::install()?;
     if !args.quiet {
         println!(
@@ -155,10 +163,53 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
             out.display()
         );
     }
+    let shown = Shown {
+        out: &out,
+        write_frames,
+        quiet: args.quiet,
+        verbose: args.verbose,
+        checkpoints: every.is_some(),
+        preview: args.preview,
+        wall,
+    };
+    execute(&mut sim, recorder, interrupt, &shown)
+}
+
+/// How a run is shown and what it writes besides the recorder's files.
+pub(crate) struct Shown<'a> {
+    pub out: &'a Path,
+    pub write_frames: bool,
+    pub quiet: bool,
+    pub verbose: bool,
+    /// Write a checkpoint at the end of the run.
+    pub checkpoints: bool,
+    /// Redraw `OUT/preview.png` at every frame.
+    pub preview: bool,
+    /// When the command started.
+    pub wall: Instant,
+}
+
+/// Runs `sim` to its scene's end time with `recorder` and the progress display, stopping
+/// after the step in which Ctrl-C was pressed, then reports.
+pub(crate) fn execute(
+    sim: &mut Simulation,
+    recorder: Recorder,
+    interrupt: Interrupt,
+    shown: &Shown,
+) -> Result<RunEnd> {
+    let Shown {
+        out,
+        write_frames,
+        wall,
+        ..
+    } = *shown;
+    let scene = sim.scene().clone();
+    let fluid = sim.fluid().len() as u64;
+    let boundary = sim.world().boundary.len() as u64;
     let end_time = scene.end_time;
-    let display = Display::choose(args.quiet);
+    let display = Display::choose(shown.quiet);
     let mut progress = Progress::new(recorder, crate::real(end_time), display, interrupt);
-    progress.preview = args.preview.then(|| crate::preview::Preview::new(&out));
+    progress.preview = shown.preview.then(|| crate::preview::Preview::new(out));
     let result = sim.run(end_time, &mut progress);
     progress.clear();
     let frames = progress.recorder.frames_written();
@@ -185,30 +236,32 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
         )
     })?;
     let interrupted = progress.interrupted() && sim.time() < end_time;
-    if interrupted {
-        save_interrupted(&sim, &out)?;
+    // A checkpoint at the end of a run with checkpoints, and always when Ctrl-C stopped it, so
+    // that `sph resume OUT` continues it.
+    if shown.checkpoints || interrupted {
+        progress.recorder.write_checkpoint(sim)?;
     }
     let wall = wall.elapsed();
     let result = RunResult {
-        sim: &sim,
+        sim: &*sim,
         summary: &summary,
         fluid,
         boundary,
         frames,
         write_frames,
-        out: &out,
+        out,
         wall,
         interrupted,
     };
-    if args.quiet {
+    if shown.quiet {
         result.print_line();
     } else {
-        result.print_report(&progress.stages, args.verbose);
+        result.print_report(&progress.stages, shown.verbose);
     }
     if interrupted {
         eprintln!(
             "interrupted by Ctrl-C at t = {:.6} s of {} s, after {} steps; {} and stats.csv \
-             in {} are complete up to there",
+             in {} are complete up to there, and {} continues the run",
             sim.time(),
             end_time,
             format::count(summary.steps),
@@ -216,17 +269,12 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
                 1 => "the frame".to_string(),
                 n => format!("the {n} frames"),
             },
-            out.display()
+            out.display(),
+            Recorder::checkpoint_path(out).display()
         );
         return Ok(RunEnd::Interrupted);
     }
     Ok(RunEnd::Completed)
-}
-
-/// What an interrupted run keeps beyond its frames and `stats.csv`, which are complete up to
-/// its last step: this is the place for the checkpoint that lets it continue (the next issue).
-fn save_interrupted(_sim: &Simulation, _out: &Path) -> Result<()> {
-    Ok(())
 }
 
 /// A settings value as compact JSON, for the verbose report.

@@ -9,6 +9,7 @@
 
 pub mod analytic;
 mod builder;
+pub mod checkpoint;
 mod error;
 pub mod recording;
 pub mod scene;
@@ -21,6 +22,7 @@ mod stats;
 mod world;
 
 pub use builder::SceneBuilder;
+pub use checkpoint::{Checkpoint, CheckpointError};
 pub use error::{InstabilityError, SceneError, SimError};
 pub use recording::{FrameFormat, Recorder};
 pub use scene::{Material, Scene};

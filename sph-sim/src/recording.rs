@@ -1,5 +1,5 @@
-//! Writing a run to disk: PLY and/or VTU frames (with a `.pvd` series), `stats.csv` and the
-//! resolved `scene.json`.
+//! Writing a run to disk: PLY and/or VTU frames (with a `.pvd` series), `stats.csv`, the
+//! resolved `scene.json` and checkpoints.
 //!
 //! Frame `k` is `OUT/frames/frame_<k>.<ext>`, `k` zero-padded to 5 digits (`frame_00000.ply`):
 //! a fixed-width number before the extension, the pattern ParaView groups into a sequence and
@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use sph_io::{CsvWriter, Frame, PvdWriter};
 
-use crate::{Observer, SimError, Simulation, StepStats};
+use crate::{Checkpoint, Observer, SimError, Simulation, StepStats};
 
 /// The file format of the frames.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -43,6 +43,7 @@ impl FrameFormat {
 /// Frames, the `.pvd` series and `scene.json` are written atomically and `stats.csv` gets
 /// whole lines, flushed to disk at every frame, so a run that stops leaves every file valid up
 /// to its last frame and step.
+/// With [`Recorder::checkpoint_every`] it also writes `OUT/checkpoint.bin` every so many frames.
 pub struct Recorder {
     out: PathBuf,
     stats: CsvWriter,
@@ -53,6 +54,8 @@ pub struct Recorder {
     pvd: Option<PvdWriter>,
     /// Materials with columns in `stats.csv`.
     materials: usize,
+    /// Frames between checkpoints (`None`: no checkpoints).
+    checkpoint_every: Option<usize>,
 }
 
 /// The `.pvd` series of the VTU frames, in the output folder (beside `frames/`).
@@ -62,12 +65,33 @@ impl Recorder {
     /// Creates the output folder and writes `scene.json`.
     pub fn create(out: &Path, sim: &Simulation, write_frames: bool) -> Result<Self, SimError> {
         sph_io::ensure_dir(out)?;
+        Self::open(out, sim, write_frames, CsvWriter::create)
+    }
+
+    /// Continues the output of a run that `sim` was resumed from (see
+    /// [`Simulation::from_checkpoint`]): keeps the rows of `stats.csv` up to the checkpoint's
+    /// step and appends after them, rewrites `scene.json` (its end time may have changed);
+    /// frames from the checkpoint's next frame on are written over.
+    pub fn resume(out: &Path, sim: &Simulation, write_frames: bool) -> Result<Self, SimError> {
+        let rows = sim.steps() as usize;
+        Self::open(out, sim, write_frames, |path, columns| {
+            CsvWriter::resume(path, columns, rows)
+        })
+    }
+
+    /// Writes `scene.json` and opens `stats.csv` with `stats` (new, or continued).
+    fn open(
+        out: &Path,
+        sim: &Simulation,
+        write_frames: bool,
+        stats: impl FnOnce(PathBuf, &[String]) -> Result<CsvWriter, sph_io::IoError>,
+    ) -> Result<Self, SimError> {
         if write_frames {
             sph_io::ensure_dir(out.join("frames"))?;
         }
         sph_io::write_json_pretty(out.join("scene.json"), sim.scene())?;
         let materials = sim.tracked_materials();
-        let stats = CsvWriter::create(out.join("stats.csv"), &StepStats::columns(materials))?;
+        let stats = stats(out.join("stats.csv"), &StepStats::columns(materials))?;
         Ok(Self {
             out: out.to_path_buf(),
             stats,
@@ -76,6 +100,7 @@ impl Recorder {
             write_frames,
             format: FrameFormat::Ply,
             pvd: None,
+            checkpoint_every: None,
         })
     }
 
@@ -94,6 +119,25 @@ impl Recorder {
     /// The format of the frames.
     pub fn frame_format(&self) -> FrameFormat {
         self.format
+    }
+
+
+    /// Writes a checkpoint at every `frames`-th frame (not at frame 0); `None` writes none.
+    pub fn checkpoint_every(mut self, frames: Option<usize>) -> Self {
+        self.checkpoint_every = frames.filter(|&n| n > 0);
+        self
+    }
+
+    /// Path of the checkpoint in the output folder `out`.
+    pub fn checkpoint_path(out: &Path) -> PathBuf {
+        out.join(Checkpoint::FILE_NAME)
+    }
+
+    /// Writes the state of `sim` to `OUT/checkpoint.bin` atomically, replacing the previous
+    /// checkpoint: the one call for a checkpoint between steps (at a frame, at the end of a
+    /// run, on an interrupt). `sph resume OUT` continues from it.
+    pub fn write_checkpoint(&self, sim: &Simulation) -> Result<(), SimError> {
+        sim.write_checkpoint(&Self::checkpoint_path(&self.out))
     }
 
     /// Number of frames written.
@@ -152,7 +196,11 @@ fn with_frame(
     let scalars: Vec<(&str, &[sph_kernels::math::Real])> = tracked
         .then_some(("viscosity", f.viscosity.as_slice()))
         .into_iter()
-        .chain(f.scalars.iter().map(|s| (s.name, s.values.as_slice())))
+        .chain(
+            f.scalars
+                .iter()
+                .map(|s| (s.name.as_ref(), s.values.as_slice())),
+        )
         .collect();
     let frame = Frame::new(
         sim.time() as f64,
@@ -193,6 +241,12 @@ impl Observer for Recorder {
         }
         // The rows of the steps up to this frame survive a power cut from here on.
         self.stats.sync()?;
+        if self
+            .checkpoint_every
+            .is_some_and(|n| frame > 0 && frame.is_multiple_of(n))
+        {
+            self.write_checkpoint(sim)?;
+        }
         Ok(())
     }
 }
