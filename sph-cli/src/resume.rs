@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Result, bail};
 use sph_sim::{Checkpoint, Recorder, Simulation};
 
-use crate::load;
 use crate::interrupt::Interrupt;
+use crate::load;
 use crate::output::remove_old_frames;
 use crate::run::{RunEnd, Shown, execute};
 

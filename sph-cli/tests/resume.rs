@@ -141,7 +141,13 @@ fn bad_checkpoints_are_refused_naming_the_file() {
         &dir,
         &scene,
         &out,
-        &["--end-time", "0.02", "--checkpoint-every", "1", "--overwrite"],
+        &[
+            "--end-time",
+            "0.02",
+            "--checkpoint-every",
+            "1",
+            "--overwrite",
+        ],
     );
     let path = out.join("checkpoint.bin");
     let good = std::fs::read(&path).unwrap();

@@ -317,4 +317,16 @@ fn ctrl_c_ends_the_run_cleanly_with_status_130() {
         let ply = sph_io::read_ply(frame).expect("every frame is whole");
         assert_eq!(ply.vertex_count, SMALL_DAM_BREAK_PARTICLES);
     }
+    // The interrupted run left its state, and `sph resume` continues it by a little.
+    let checkpoint = sph_sim::Checkpoint::read(&out_dir.join("checkpoint.bin"))
+        .expect("an interrupted run writes a checkpoint");
+    let end = format!("{}", checkpoint.time() as f64 + 0.01);
+    let resumed = sph(&dir, &["resume", arg(&out_dir), "--end-time", &end, "-q"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let (_, rows) = read_stats(&out_dir);
+    assert!(rows.len() > steps, "the resumed run adds rows");
 }

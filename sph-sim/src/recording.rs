@@ -121,7 +121,6 @@ impl Recorder {
         self.format
     }
 
-
     /// Writes a checkpoint at every `frames`-th frame (not at frame 0); `None` writes none.
     pub fn checkpoint_every(mut self, frames: Option<usize>) -> Self {
         self.checkpoint_every = frames.filter(|&n| n > 0);
