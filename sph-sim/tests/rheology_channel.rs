@@ -2,7 +2,7 @@
 //! `L = 2b = 1 mm` between no-slip container faces, periodic in x and z, body force
 //! `F = 2e-4 m/s^2`, started from rest, against the steady solution of the same model
 //! (`sph_rheology::channel::SteadyChannel`: `nu(g) g = F |y|` solved for the shear rate and
-//! integrated), at 20 and 30 particles across, with DFSPH and with WCSPH.
+//! integrated), with DFSPH at 20 and 30 particles across and with WCSPH at 20 (see [`resolutions`]).
 //!
 //! - Power law, `n = 0.5` and `n = 1.5` (viscosity `1e-6 m^2/s` at the wall): relative L2 of
 //!   the profile `<= 3%`; the closed form of the unbounded law is printed beside it (the
@@ -170,6 +170,14 @@ fn run(rheology: &RheologyConfig, n: usize, wcsph: bool, end: Real) -> Outcome {
     }
 }
 
+/// Particles across the channel: 20 and 30 for DFSPH (the convergence with resolution), 20 for
+/// WCSPH. In these uniform channels the fluid is never compressed, neither solver acts, and the
+/// two give the same numbers to the last digit at both resolutions (measured on 2026-12-15);
+/// the WCSPH run checks that this stays so, the second resolution would only repeat it.
+fn resolutions(wcsph: bool) -> &'static [usize] {
+    if wcsph { &[20] } else { &[20, 30] }
+}
+
 fn solver(wcsph: bool) -> &'static str {
     if wcsph { "WCSPH" } else { "DFSPH" }
 }
@@ -190,7 +198,7 @@ fn check_power_law(n: Real, wcsph: bool) {
         reference.max_velocity(),
         100.0 * (reference.max_velocity() / closed - 1.0)
     );
-    for across in [20, 30] {
+    for &across in resolutions(wcsph) {
         let o = run(&rheology, across, wcsph, 2.0);
         println!(
             "power law n = {n}, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; \
@@ -238,7 +246,7 @@ fn check_transition(name: &str, rheology: RheologyConfig, k: Real, wcsph: bool) 
         k * reference.wall_shear_rate(),
         model.viscosity(reference.wall_shear_rate())
     );
-    for across in [20, 30] {
+    for &across in resolutions(wcsph) {
         let o = run(&rheology, across, wcsph, 2.0);
         println!(
             "{name}, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; flow rate \
@@ -292,7 +300,7 @@ fn check_bingham(wcsph: bool) {
         y0 / B,
         plug(reference.max_velocity()) / B
     );
-    for across in [20, 30] {
+    for &across in resolutions(wcsph) {
         let o = run(&rheology, across, wcsph, 2.0);
         let measured = plug(o.max_speed);
         println!(
