@@ -72,13 +72,13 @@ pub enum BoundaryError {
         what: &'static str,
     },
     /// An OBJ file could not be read.
-    #[error("cannot read OBJ file {}: {source}", .path.display())]
+    #[error("cannot read OBJ file {}: {error}", .path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        #[source]
-        source: std::io::Error,
+        /// The I/O error, part of the message (not a separate cause, so that a printed chain
+        /// of causes names it once).
+        error: std::io::Error,
     },
     /// A malformed line of an OBJ file.
     #[error("{}:{line}: {problem}", .path.display())]

@@ -27,7 +27,7 @@
 //! // Neighbour lists come from the caller (the grid of sph-neighbors in production).
 //! let none = Periodicity::none();
 //! let lists = brute_force_self(&boundary.position, h, &none);
-//! compute_volumes(&mut boundary, &CubicSpline::new(h), &lists, &none);
+//! compute_volumes(&mut boundary, &CubicSpline::new(h)?, &lists, &none);
 //! assert!(boundary.volume.iter().all(|&v| v > 0.0));
 //!
 //! // A fluid particle that sank into the floor is pushed back up.
@@ -35,7 +35,7 @@
 //! let near = brute_force_cross(&fluid, &boundary.position, h, &none);
 //! assert_eq!(correct_positions(&mut fluid, &near, &boundary, h, &none), 1);
 //! assert!(fluid[0].z > 0.0);
-//! # Ok::<(), sph_boundary::BoundaryError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
 //! # Conventions

@@ -40,9 +40,9 @@ impl TriangleMesh {
     /// oriented outward.
     pub fn read_obj(path: impl AsRef<Path>) -> Result<Self, BoundaryError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| BoundaryError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| BoundaryError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         parse_obj(&text, path)
     }

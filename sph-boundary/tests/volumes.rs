@@ -14,7 +14,7 @@ fn isolated_particle_has_the_inverse_self_value() {
     let mut b = BoundaryParticles::new();
     b.push(Vector::ZERO, Vector::Z);
     b.push(vector(10.0, 0.0, 0.0), Vector::Z);
-    let k = CubicSpline::new(0.1);
+    let k = CubicSpline::new(0.1).expect("valid support radius");
     let lists = brute_force_self(&b.position, 0.1, &Periodicity::none());
     compute_volumes(&mut b, &k, &lists, &Periodicity::none());
     for v in &b.volume {
@@ -81,15 +81,15 @@ fn check_thick_wall<K: Kernel>(k: K) {
 
 #[test]
 fn interior_of_a_thick_wall_gets_the_lattice_volume() {
-    check_thick_wall(CubicSpline::new(0.04));
-    check_thick_wall(WendlandC2::new(0.04));
+    check_thick_wall(CubicSpline::new(0.04).expect("valid support radius"));
+    check_thick_wall(WendlandC2::new(0.04).expect("valid support radius"));
 }
 
 #[test]
 fn volumes_are_positive_finite_and_deterministic() {
     let s = 0.05;
     let b0 = sphere(vector(0.1, 0.2, 0.3), 0.3, s, 2).unwrap();
-    let k = WendlandC2::new(2.0 * s);
+    let k = WendlandC2::new(2.0 * s).expect("valid support radius");
     let lists = brute_force_self(&b0.position, 2.0 * s, &Periodicity::none());
     let mut a = b0.clone();
     let mut b = b0.clone();

@@ -132,8 +132,16 @@ fn table<K: Kernel>(name: &str, kernel: K) -> Vec<(usize, Measured)> {
 #[test]
 fn lattice_volumes_reproduce_the_bulk_density() {
     for layers in 1..=3 {
-        let c = measure(CubicSpline::new(H), layers, Volumes::Lattice);
-        let w = measure(WendlandC2::new(H), layers, Volumes::Lattice);
+        let c = measure(
+            CubicSpline::new(H).expect("valid support radius"),
+            layers,
+            Volumes::Lattice,
+        );
+        let w = measure(
+            WendlandC2::new(H).expect("valid support radius"),
+            layers,
+            Volumes::Lattice,
+        );
         for m in [&c, &w] {
             let bulk = m.layers[2];
             // Even one layer suffices: at h = 2 dx the second wall layer is out of reach.
@@ -154,8 +162,14 @@ fn lattice_volumes_reproduce_the_bulk_density() {
 /// layer halves the excess, a third changes nothing at h = 2 dx.
 #[test]
 fn akinci_volumes_overestimate_the_density_at_the_wall() {
-    let cubic = table("cubic spline", CubicSpline::new(H));
-    let wendland = table("Wendland C2", WendlandC2::new(H));
+    let cubic = table(
+        "cubic spline",
+        CubicSpline::new(H).expect("valid support radius"),
+    );
+    let wendland = table(
+        "Wendland C2",
+        WendlandC2::new(H).expect("valid support radius"),
+    );
     for rows in [&cubic, &wendland] {
         for (_, m) in rows.iter() {
             assert!(m.layers[0] > m.layers[2], "{:?}", m.layers);
@@ -193,14 +207,20 @@ fn akinci_density_sensitivity_to_the_sampling() {
         let run = |layers, spacing, offset| {
             if kernel == 0 {
                 measure_with(
-                    CubicSpline::new(H),
+                    CubicSpline::new(H).expect("valid support radius"),
                     layers,
                     Volumes::Akinci,
                     spacing,
                     offset,
                 )
             } else {
-                measure_with(WendlandC2::new(H), layers, Volumes::Akinci, spacing, offset)
+                measure_with(
+                    WendlandC2::new(H).expect("valid support radius"),
+                    layers,
+                    Volumes::Akinci,
+                    spacing,
+                    offset,
+                )
             }
         };
         let mut previous = Real::INFINITY;

@@ -151,17 +151,13 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-/// Prints an error and its causes, leaving out a cause whose text the message before it
-/// already contains.
+/// Prints an error and its chain of causes, one line each. Every error of the workspace
+/// describes only its own level in its message and leaves its cause to `source()`, so no cause
+/// is printed twice.
 fn report_error(error: &anyhow::Error) {
-    let mut previous = error.to_string();
-    eprintln!("error: {previous}");
+    eprintln!("error: {error}");
     for cause in error.chain().skip(1) {
-        let text = cause.to_string();
-        if !previous.contains(&text) {
-            eprintln!("  caused by: {text}");
-        }
-        previous = text;
+        eprintln!("  caused by: {cause}");
     }
 }
 

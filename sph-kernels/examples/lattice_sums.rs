@@ -5,7 +5,7 @@
 //! `cargo run --release -p sph-kernels --example lattice_sums`
 
 use sph_kernels::math::Real;
-use sph_kernels::{Kernel, KernelChoice, KernelVisitor, LatticeSums};
+use sph_kernels::{Kernel, KernelChoice, KernelError, KernelVisitor, LatticeSums};
 
 struct Print {
     ratio: Real,
@@ -19,14 +19,14 @@ impl KernelVisitor for Print {
     }
 }
 
-fn main() {
+fn main() -> Result<(), KernelError> {
     println!(
         "kernel        h/dx  shepard  lap. norm. C  lambda_visc dx^2  ratio  dt nu/dx^2  \
          lambda_p  omega=1.4/lambda_p  gradient M"
     );
     for choice in KernelChoice::ALL {
         for ratio in [2.0, 2.2, 2.6, 3.0] {
-            let s = choice.visit(ratio, Print { ratio });
+            let s = choice.visit(ratio, Print { ratio })?;
             println!(
                 "{:<13} {ratio:>4.1}  {:.5}  {:.5}       {:>8.4}          {:.3}  {:.4}      {:.3}     {:.3}               {:.4}",
                 choice.name(),
@@ -41,4 +41,5 @@ fn main() {
             );
         }
     }
+    Ok(())
 }

@@ -1,6 +1,21 @@
 //! The [`Kernel`] trait and its implementations.
 
+use crate::KernelError;
 use crate::math::{Real, Vector, consts::PI};
+
+/// `Ok(h)` for a positive finite support radius, else the error naming the kernel.
+// `h as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#[allow(clippy::unnecessary_cast)]
+fn checked_support(kernel: &'static str, h: Real) -> Result<Real, KernelError> {
+    if h > 0.0 && h.is_finite() {
+        Ok(h)
+    } else {
+        Err(KernelError::SupportRadius {
+            kernel,
+            value: h as f64,
+        })
+    }
+}
 
 /// Distances below this (relative to the support radius) have a zero gradient: the kernel is
 /// flat at the origin and the direction `x / |x|` is undefined there.
@@ -76,14 +91,15 @@ pub struct CubicSpline {
 }
 
 impl CubicSpline {
-    /// A cubic spline of support radius `h` (must be positive and finite).
-    pub fn new(h: Real) -> Self {
-        debug_assert!(h > 0.0 && h.is_finite(), "support radius must be positive");
-        Self {
+    /// A cubic spline of support radius `h`; a radius that is not positive and finite is
+    /// rejected (in every build profile).
+    pub fn new(h: Real) -> Result<Self, KernelError> {
+        let h = checked_support(KernelChoice::CubicSpline.name(), h)?;
+        Ok(Self {
             h,
             inv_h: 1.0 / h,
             sigma: 8.0 / (PI * h * h * h),
-        }
+        })
     }
 }
 
@@ -141,14 +157,15 @@ pub struct WendlandC2 {
 }
 
 impl WendlandC2 {
-    /// A Wendland C2 kernel of support radius `h` (must be positive and finite).
-    pub fn new(h: Real) -> Self {
-        debug_assert!(h > 0.0 && h.is_finite(), "support radius must be positive");
-        Self {
+    /// A Wendland C2 kernel of support radius `h`; a radius that is not positive and finite
+    /// is rejected (in every build profile).
+    pub fn new(h: Real) -> Result<Self, KernelError> {
+        let h = checked_support(KernelChoice::WendlandC2.name(), h)?;
+        Ok(Self {
             h,
             inv_h: 1.0 / h,
             sigma: 21.0 / (2.0 * PI * h * h * h),
-        }
+        })
     }
 }
 
@@ -209,12 +226,13 @@ pub trait KernelVisitor {
 
 impl KernelChoice {
     /// Builds the chosen kernel with support radius `h` and hands it to `visitor`: one dynamic
-    /// branch, then statically dispatched code.
-    pub fn visit<V: KernelVisitor>(self, h: Real, visitor: V) -> V::Output {
-        match self {
-            KernelChoice::CubicSpline => visitor.visit(CubicSpline::new(h)),
-            KernelChoice::WendlandC2 => visitor.visit(WendlandC2::new(h)),
-        }
+    /// branch, then statically dispatched code. Fails, without calling `visitor`, when `h` is
+    /// not a valid support radius.
+    pub fn visit<V: KernelVisitor>(self, h: Real, visitor: V) -> Result<V::Output, KernelError> {
+        Ok(match self {
+            KernelChoice::CubicSpline => visitor.visit(CubicSpline::new(h)?),
+            KernelChoice::WendlandC2 => visitor.visit(WendlandC2::new(h)?),
+        })
     }
 
     /// Every kernel, for tests and benchmarks that run over all of them.

@@ -240,7 +240,7 @@ mod tests {
 
     #[test]
     fn cubic_spline_at_the_default_support() {
-        let s = LatticeSums::new(&CubicSpline::new(2.0), 1.0, 0.01);
+        let s = LatticeSums::new(&CubicSpline::new(2.0).unwrap(), 1.0, 0.01);
         assert!((s.shepard - 0.999_972_466).abs() < 1e-8, "{}", s.shepard);
         // Without normalisation the Morris operator is 1.27% strong here (lattice sum of the
         // second moment 3.038237 against 3, with the calibrated volumes 1 / 0.999972).
@@ -265,7 +265,10 @@ mod tests {
 
     #[test]
     fn per_axis_normalisation_reduces_to_the_scalar_one_on_the_cubic_lattice() {
-        for kernel in [CubicSpline::new(2.0), CubicSpline::new(2.6)] {
+        for kernel in [
+            CubicSpline::new(2.0).unwrap(),
+            CubicSpline::new(2.6).unwrap(),
+        ] {
             let s = LatticeSums::new(&kernel, 1.0, 0.01);
             let c = LatticeSums::laplacian_normalization_axes(
                 &kernel,
@@ -281,7 +284,7 @@ mod tests {
             }
         }
         // A stretched lattice: the axis with the wider spacing gets the larger weight.
-        let kernel = WendlandC2::new(2.0);
+        let kernel = WendlandC2::new(2.0).unwrap();
         let c = LatticeSums::laplacian_normalization_axes(
             &kernel,
             Vector::new(1.05, 1.0, 1.0),
@@ -293,8 +296,8 @@ mod tests {
 
     #[test]
     fn sums_scale_with_the_spacing() {
-        let a = LatticeSums::new(&CubicSpline::new(2.0), 1.0, 0.01);
-        let b = LatticeSums::new(&CubicSpline::new(0.02), 0.01, 0.01);
+        let a = LatticeSums::new(&CubicSpline::new(2.0).unwrap(), 1.0, 0.01);
+        let b = LatticeSums::new(&CubicSpline::new(0.02).unwrap(), 0.01, 0.01);
         assert!((a.shepard - b.shepard).abs() < 1e-12);
         assert!((a.laplacian_normalization - b.laplacian_normalization).abs() < 1e-12);
         // The eigenvalue scales like 1 / spacing^2.
@@ -302,7 +305,7 @@ mod tests {
             (a.laplacian_eigenvalue * 1e4 - b.laplacian_eigenvalue).abs()
                 < 1e-9 * b.laplacian_eigenvalue
         );
-        let w = LatticeSums::new(&WendlandC2::new(2.6), 1.0, 0.01);
+        let w = LatticeSums::new(&WendlandC2::new(2.6).unwrap(), 1.0, 0.01);
         assert!((w.shepard - 1.0095).abs() < 1e-3, "{}", w.shepard);
     }
 }

@@ -7,7 +7,9 @@ use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 /// Runs a property for every kernel at support radius `h`.
 fn for_each_kernel(h: Real, check: impl Fn(&dyn DynKernel)) {
     for choice in KernelChoice::ALL {
-        choice.visit(h, Boxed(&check));
+        choice
+            .visit(h, Boxed(&check))
+            .expect("valid support radius");
     }
 }
 
@@ -138,7 +140,9 @@ fn packings_agree_at_the_minimum_support() {
     let dx: Real = 1.0;
     for choice in KernelChoice::ALL {
         let h = dx * choice.min_support_ratio();
-        let sums = choice.visit(h, Packings { dx });
+        let sums = choice
+            .visit(h, Packings { dx })
+            .expect("valid support radius");
         let (lo, hi) = sums
             .iter()
             .fold((Real::MAX, Real::MIN), |(a, b), &s| (a.min(s), b.max(s)));
@@ -241,6 +245,56 @@ proptest! {
         KernelChoice::CubicSpline.visit(2.0 * dx, Boxed(&|k: &dyn DynKernel| {
             let s = lattice_sum(k, dx, off);
             assert!((s - 1.0).abs() <= 0.01, "{}: sum V W = {s} at offset {off}", k.name());
-        }));
+        }))
+        .expect("valid support radius");
     }
+}
+
+/// Bad support radii are rejected by every kernel constructor, in release builds too (this
+/// test runs under `--release`, where `debug_assert!` would be compiled out).
+#[test]
+fn constructors_reject_bad_support_radii() {
+    use sph_kernels::{CubicSpline, KernelError, WendlandC2};
+    for h in [
+        -0.1,
+        0.0,
+        -0.0,
+        Real::NAN,
+        Real::INFINITY,
+        Real::NEG_INFINITY,
+    ] {
+        let cubic = CubicSpline::new(h).expect_err("cubic spline accepted a bad radius");
+        let wendland = WendlandC2::new(h).expect_err("Wendland C2 accepted a bad radius");
+        for (err, kernel) in [(cubic, "cubic-spline"), (wendland, "wendland-c2")] {
+            match &err {
+                KernelError::SupportRadius { kernel: k, value } => {
+                    assert_eq!(*k, kernel);
+                    // The rejected value itself (NaN included), in either precision.
+                    assert_eq!(format!("{value}"), format!("{h}"));
+                }
+                other => panic!("unexpected error {other:?}"),
+            }
+            let text = err.to_string();
+            assert!(
+                text.contains(kernel) && text.contains("support radius"),
+                "{text}"
+            );
+        }
+        for choice in KernelChoice::ALL {
+            struct Never;
+            impl KernelVisitor for Never {
+                type Output = ();
+                fn visit<K: Kernel>(self, _: K) {
+                    panic!("visitor called with a bad radius");
+                }
+            }
+            assert!(
+                choice.visit(h, Never).is_err(),
+                "{} at h = {h}",
+                choice.name()
+            );
+        }
+    }
+    assert_eq!(CubicSpline::new(0.1).map(|k| k.support_radius()), Ok(0.1));
+    assert_eq!(WendlandC2::new(0.1).map(|k| k.support_radius()), Ok(0.1));
 }

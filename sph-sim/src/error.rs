@@ -29,7 +29,97 @@ pub struct InstabilityError {
     pub reason: String,
 }
 
+/// An edit of the [`crate::Pipeline`] named a stage the pipeline does not have.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownStage {
+    /// The name that was looked for.
+    pub missing: String,
+    /// The stages the pipeline has, in order.
+    pub present: Vec<&'static str>,
+    /// The stage that was to be inserted or put in place, if the edit was one of those.
+    pub rejected: Option<&'static str>,
+}
+
+impl std::fmt::Display for UnknownStage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(stage) = self.rejected {
+            write!(f, "cannot add stage `{stage}`: ")?;
+        }
+        write!(
+            f,
+            "the pipeline has no stage `{}` (its stages: {})",
+            self.missing,
+            self.present.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownStage {}
+
+/// A rejected insertion or replacement of a stage: what went wrong, and the stage itself, handed
+/// back ([`PipelineError::into_stage`]). Converts into [`SimError::Pipeline`] (without the
+/// stage).
+pub struct PipelineError {
+    /// What went wrong.
+    pub unknown: UnknownStage,
+    stage: Box<dyn crate::Stage>,
+}
+
+impl PipelineError {
+    pub(crate) fn new(
+        missing: &str,
+        present: Vec<&'static str>,
+        stage: Box<dyn crate::Stage>,
+    ) -> Self {
+        Self {
+            unknown: UnknownStage {
+                missing: missing.to_string(),
+                present,
+                rejected: Some(stage.name()),
+            },
+            stage,
+        }
+    }
+
+    /// The stage that was not added.
+    pub fn into_stage(self) -> Box<dyn crate::Stage> {
+        self.stage
+    }
+}
+
+/// Shows the stage by its name, so that stages need not implement `Debug`.
+impl std::fmt::Debug for PipelineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PipelineError")
+            .field("unknown", &self.unknown)
+            .field("stage", &self.stage.name())
+            .finish()
+    }
+}
+
+impl std::fmt::Display for PipelineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.unknown.fmt(f)
+    }
+}
+
+impl std::error::Error for PipelineError {}
+
+impl From<PipelineError> for SimError {
+    fn from(error: PipelineError) -> Self {
+        SimError::Pipeline(error.unknown)
+    }
+}
+
+/// A boxed error of user code (a stage, a viscosity model, a pressure solver), kept as the
+/// source of a [`SimError`] so that the whole chain of causes survives.
+pub type BoxedError = Box<dyn std::error::Error + Send + Sync + 'static>;
+
 /// Everything that can stop a simulation.
+///
+/// Each variant's message describes its own level only; the cause, where there is one, is
+/// [`std::error::Error::source`], so that a caller who prints the chain (as the `sph` command
+/// does) prints every cause once.
 #[derive(Debug, Error)]
 pub enum SimError {
     /// The scene is invalid.
@@ -39,7 +129,7 @@ pub enum SimError {
     #[error(transparent)]
     Unstable(#[from] InstabilityError),
     /// A solver failed (stable ids and parameters named in the message).
-    #[error("solver failed at step {step}, t = {time:.6} s: {source}")]
+    #[error("solver failed at step {step}, t = {time:.6} s")]
     Solver {
         /// Step number.
         step: u64,
@@ -50,7 +140,7 @@ pub enum SimError {
         source: sph_solvers::SolverError,
     },
     /// The neighbour search failed.
-    #[error("neighbour search failed at step {step}: {source}")]
+    #[error("neighbour search failed at step {step}")]
     Neighbors {
         /// Step number.
         step: u64,
@@ -64,7 +154,48 @@ pub enum SimError {
     /// Writing output failed.
     #[error(transparent)]
     Io(#[from] sph_io::IoError),
-    /// A user stage or callback failed.
+    /// A stage of the pipeline failed with an error of its own (user stages use this through
+    /// [`SimError::stage`]).
+    #[error("stage `{stage}` failed")]
+    Stage {
+        /// Name of the stage ([`crate::Stage::name`]).
+        stage: &'static str,
+        /// The stage's error, with its own causes.
+        #[source]
+        source: BoxedError,
+    },
+    /// A viscosity model (or another model of user code) could not be built or used.
+    #[error("viscosity model `{model}` failed")]
+    Model {
+        /// Name of the model ([`sph_rheology::ViscosityModel::name`]).
+        model: &'static str,
+        /// The model's error, with its own causes.
+        #[source]
+        source: BoxedError,
+    },
+    /// An edit of the pipeline named a stage it does not have.
+    #[error(transparent)]
+    Pipeline(#[from] UnknownStage),
+    /// A user stage or callback failed with a message only.
     #[error("{0}")]
     Other(String),
+}
+
+impl SimError {
+    /// The error `source` of the stage called `stage`, for `Stage::run` of user stages:
+    /// `Err(SimError::stage(self.name(), my_error))`.
+    pub fn stage(stage: &'static str, source: impl Into<BoxedError>) -> Self {
+        SimError::Stage {
+            stage,
+            source: source.into(),
+        }
+    }
+
+    /// The error `source` of the viscosity model called `model`.
+    pub fn model(model: &'static str, source: impl Into<BoxedError>) -> Self {
+        SimError::Model {
+            model,
+            source: source.into(),
+        }
+    }
 }

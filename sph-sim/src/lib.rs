@@ -2,7 +2,46 @@
 //!
 //! A [`Scene`] (JSON or [`SceneBuilder`]) becomes a [`Simulation`]: particles and boundary
 //! particles in structure-of-arrays storage, boxed solvers, and a [`Pipeline`] of [`Stage`]s
-//! assembled from what the scene needs. See `ARCHITECTURE.md` for the data flow of one step.
+//! assembled from what the scene needs. See `ARCHITECTURE.md` for the data flow of one step,
+//! and [`Stage`] for what each stage writes and where a stage of your own goes.
+//!
+//! This crate is the one dependency a program needs: the crates below it are re-exported as
+//! modules ([`kernels`], [`neighbors`], [`boundary`], [`solvers`], [`rheology`], [`io`]), and the
+//! types a custom stage, viscosity model or pressure solver implements or uses are re-exported
+//! at the root. The `examples/` folder of this crate has one of each.
+//!
+//! ```
+//! use sph_sim::{Material, Scene, SimError, Simulation, Stage, StepStats, World};
+//!
+//! /// A user stage: a steady push along x, added after the built-in forces.
+//! struct Push;
+//!
+//! impl Stage for Push {
+//!     fn name(&self) -> &'static str {
+//!         "push"
+//!     }
+//!     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+//!         world.fluid.acceleration.iter_mut().for_each(|a| a.x += 1.0);
+//!         Ok(())
+//!     }
+//! }
+//!
+//! # fn main() -> Result<(), SimError> {
+//! let scene = Scene::builder("tiny")
+//!     .particle_radius(0.05)
+//!     .material(Material::water())
+//!     .fluid_box("water", [0.0, 0.0, 0.0], [0.3, 0.3, 0.3])
+//!     .container([0.0, 0.0, 0.0], [0.6, 0.4, 0.3])
+//!     .end_time(0.01)
+//!     .build()?;
+//! let mut sim = Simulation::new(&scene)?;
+//! sim.pipeline_mut().insert_after("forces", Box::new(Push))?;
+//! assert!(sim.pipeline_mut().insert_after("forcez", Box::new(Push)).is_err());
+//! sim.step()?;
+//! assert!(sim.fluid().velocity.iter().all(|v| v.x > 0.0));
+//! # Ok(())
+//! # }
+//! ```
 #![warn(missing_docs)]
 // `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
 #![allow(clippy::unnecessary_cast)]
@@ -20,7 +59,7 @@ mod stats;
 mod world;
 
 pub use builder::SceneBuilder;
-pub use error::{InstabilityError, SceneError, SimError};
+pub use error::{BoxedError, InstabilityError, PipelineError, SceneError, SimError, UnknownStage};
 pub use recording::Recorder;
 pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};
@@ -28,6 +67,34 @@ pub use stages::{Pipeline, Stage};
 pub use stats::{MaterialStats, RunSummary, StepStats};
 pub use world::{World, WorldParts};
 
+/// Boundary handling (`sph-boundary`): mirror walls, boundary particles, samplers.
+pub use sph_boundary as boundary;
+/// File formats (`sph-io`): PLY frames, CSV, JSON.
+pub use sph_io as io;
+/// Kernels and precision (`sph-kernels`).
+pub use sph_kernels as kernels;
+/// Neighbour search (`sph-neighbors`): grids, CSR lists, periodic domains.
+pub use sph_neighbors as neighbors;
+/// Viscosity models of generalised-Newtonian fluids (`sph-rheology`).
+pub use sph_rheology as rheology;
+/// Pressure and viscosity solvers and the particle storage (`sph-solvers`).
+pub use sph_solvers as solvers;
+
+// What a custom stage, viscosity model or pressure solver needs, at the root.
+#[doc(inline)]
 pub use sph_kernels::math::{Real, Vector};
+#[doc(inline)]
+pub use sph_kernels::{Kernel, KernelChoice};
+#[doc(inline)]
+pub use sph_rheology::{Trend, ViscosityBounds, ViscosityModel};
+#[doc(inline)]
+pub use sph_solvers::{
+    FluidParticles, NeighborPair, Neighborhood, PressureSolver, SolveReport, SolverError,
+    StepContext, ViscositySolver,
+};
+
+// The crate names of the previous release (`sph_sim::sph_solvers::...`).
+#[doc(hidden)]
 pub use sph_rheology;
+#[doc(hidden)]
 pub use sph_solvers;

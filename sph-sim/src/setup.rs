@@ -37,6 +37,12 @@ impl Check<'_> {
         }
     }
 
+    /// A kernel that cannot be built at the scene's support radius (`particle_radius` times
+    /// twice `support_ratio`; validation rejects such scenes first).
+    fn kernel(&self, error: sph_kernels::KernelError) -> SceneError {
+        self.err("particle_radius", error.to_string())
+    }
+
     fn positive(&self, path: &str, x: Real) -> Result<(), SceneError> {
         if x > 0.0 && x.is_finite() {
             Ok(())
@@ -649,9 +655,46 @@ impl KernelVisitor for VolumeVisitor<'_> {
 }
 
 /// Validates the scene, samples fluid and boundaries, and builds the solvers.
-pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
+///
+/// `custom` gives materials, by name, a viscosity model of the caller's in place of their
+/// `viscosity` or `rheology`.
+pub(crate) fn build(
+    scene: &Scene,
+    origin: &str,
+    custom: &[(&str, Arc<dyn ViscosityModel>)],
+) -> Result<Built, SimError> {
     validate(scene, origin)?;
     let c = Check { origin };
+    for (name, model) in custom {
+        if !scene.materials.iter().any(|m| m.name == *name) {
+            let names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
+            return Err(c
+                .err(
+                    "materials",
+                    format!(
+                        "no material `{name}` for the viscosity model `{}` (the materials are {})",
+                        model.name(),
+                        names.join(", ")
+                    ),
+                )
+                .into());
+        }
+        let b = model.bounds();
+        if !(b.min.is_finite() && b.max.is_finite() && b.min > 0.0 && b.min <= b.max) {
+            return Err(c
+                .err(
+                    "materials",
+                    format!(
+                        "the viscosity model `{}` of material `{name}` has bounds [{}, {}] m^2/s; \
+                         they must be finite with 0 < min <= max",
+                        model.name(),
+                        b.min,
+                        b.max
+                    ),
+                )
+                .into());
+        }
+    }
     let dx = scene.spacing();
     let r = scene.particle_radius;
     let h = scene.support_radius();
@@ -674,14 +717,17 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         boundary.position = positions;
         let lists = sph_neighbors::self_neighbors(&boundary.position, h, &periodicity)
             .map_err(|e| c.err("boundaries", e.to_string()))?;
-        scene.kernel.visit(
-            h,
-            VolumeVisitor {
-                boundary: &mut boundary,
-                lists: &lists,
-                periodicity: &periodicity,
-            },
-        );
+        scene
+            .kernel
+            .visit(
+                h,
+                VolumeVisitor {
+                    boundary: &mut boundary,
+                    lists: &lists,
+                    periodicity: &periodicity,
+                },
+            )
+            .map_err(|e| c.kernel(e))?;
         // Akinci's V_b = 1 / sum_k W_bk counts only boundary neighbours, so on a multi-layer
         // lattice wall the surface layer (whose support reaches into the fluid side) gets a
         // volume 18% too large with the cubic spline at h = 4r, and fluid resting on it is
@@ -718,6 +764,11 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
     let mut models: Vec<Option<Arc<dyn ViscosityModel>>> = Vec::new();
     let mut initial_viscosity: Vec<Real> = Vec::new();
     for (i, m) in scene.materials.iter().enumerate() {
+        if let Some((_, model)) = custom.iter().find(|(name, _)| *name == m.name) {
+            initial_viscosity.push(model.viscosity(0.0));
+            models.push((!model.is_newtonian()).then(|| model.clone()));
+            continue;
+        }
         match &m.rheology {
             Some(config) => {
                 let model = Arc::<dyn ViscosityModel>::from(
@@ -795,7 +846,10 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
         if points.len() > lattice.2 {
             lattice = (spacing, basis, points.len());
         }
-        let shepard = scene.kernel.visit(h, Shepard { spacing, basis });
+        let shepard = scene
+            .kernel
+            .visit(h, Shepard { spacing, basis })
+            .map_err(|e| c.kernel(e))?;
         let mass =
             material.density * spacing.x * spacing.y * spacing.z / basis.len() as Real / shepard;
         for p in points {
@@ -888,7 +942,10 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
 
     // Solvers.
     let enclosed = is_enclosed(scene, &walls, &boundary, &periodicity);
-    let sums = scene.kernel.visit(h, Sums { dx });
+    let sums = scene
+        .kernel
+        .visit(h, Sums { dx })
+        .map_err(|e| c.kernel(e))?;
     let pressure: Box<dyn PressureSolver> = match scene.pressure {
         PressureConfig::Dfsph {
             density_tolerance,
@@ -955,14 +1012,17 @@ pub(crate) fn build(scene: &Scene, origin: &str) -> Result<Built, SimError> {
             }
         }
         let (spacing, basis, _) = lattice;
-        let mut s = scene.kernel.visit(
-            h,
-            Normalised {
-                wall,
-                spacing,
-                basis,
-            },
-        );
+        let mut s = scene
+            .kernel
+            .visit(
+                h,
+                Normalised {
+                    wall,
+                    spacing,
+                    basis,
+                },
+            )
+            .map_err(|e| c.kernel(e))?;
         s.mean = match scene.viscosity.mean {
             ViscosityMean::Arithmetic => PairMean::Arithmetic,
             ViscosityMean::Harmonic => PairMean::Harmonic,

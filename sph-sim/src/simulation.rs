@@ -1,6 +1,9 @@
 //! The [`Simulation`]: a world, a pipeline and a clock.
 
+use std::sync::Arc;
+
 use sph_kernels::math::{Real, Vector};
+use sph_rheology::ViscosityModel;
 use sph_solvers::{FluidParticles, Neighborhood};
 
 use crate::scene::Scene;
@@ -41,7 +44,29 @@ impl Simulation {
 
     /// Like [`Simulation::new`], naming `origin` (a file, a built-in scene) in scene errors.
     pub fn with_origin(scene: &Scene, origin: &str) -> Result<Self, SimError> {
-        let built = crate::setup::build(scene, origin)?;
+        Self::build(scene, origin, &[])
+    }
+
+    /// Like [`Simulation::new`], with viscosity models of the caller's: each `(material,
+    /// model)` pair replaces the `viscosity` or `rheology` of the scene's material of that name.
+    /// The strain-rate and rheology stages and the viscous time-step bound then use the model
+    /// as they use the built-in ones (the bound from [`ViscosityModel::bounds`]).
+    ///
+    /// Fails with a [`SceneError`](crate::SceneError) for a material the scene does not have
+    /// or for bounds that are not finite with `0 < min <= max`.
+    pub fn with_viscosity_models(
+        scene: &Scene,
+        models: &[(&str, Arc<dyn ViscosityModel>)],
+    ) -> Result<Self, SimError> {
+        Self::build(scene, &format!("scene {}", scene.name), models)
+    }
+
+    fn build(
+        scene: &Scene,
+        origin: &str,
+        models: &[(&str, Arc<dyn ViscosityModel>)],
+    ) -> Result<Self, SimError> {
+        let built = crate::setup::build(scene, origin, models)?;
         let h = scene.support_radius();
         let mut neighborhood = Neighborhood {
             support_radius: h,

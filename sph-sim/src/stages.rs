@@ -9,7 +9,7 @@ use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_neighbors::{CompactHashGrid, morton_permutation};
 use sph_solvers::{Neighborhood, compute_density, parallel};
 
-use crate::{InstabilityError, SimError, StepStats, World};
+use crate::{InstabilityError, PipelineError, SimError, StepStats, UnknownStage, World};
 
 /// Wraps a solver error with the step and time it happened at.
 fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> SimError {
@@ -21,6 +21,41 @@ fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> 
 }
 
 /// One stage of the time step.
+///
+/// # The step's contract
+///
+/// A stage reads and writes the [`World`]; its fields are public. The built-in stages run in
+/// this order (those in parentheses only where the scene needs them) and own these fields:
+///
+/// | stage | writes | reads |
+/// |---|---|---|
+/// | `neighbors` | particle order (every `reorder_interval` steps), `neighborhood` lists, ghosts | positions |
+/// | `kernel` | `neighborhood` kernel values and gradients per pair | positions, lists |
+/// | `density` | `fluid.density` | masses, kernel cache |
+/// | `divergence` / `equation-of-state` | `fluid.velocity` (DFSPH), `fluid.pressure` (WCSPH) | density |
+/// | (`strain-rate`, `rheology`) | fields `shear_rate`, `fluid.viscosity` | velocities |
+/// | `forces` | `fluid.acceleration`: **overwritten** with gravity, then viscosity added | velocities, viscosity |
+/// | `time-step` | `world.dt`, `world.flow_dt` | velocities, accelerations |
+/// | `predict` | `fluid.velocity += dt * acceleration` | accelerations |
+/// | `pressure` | `fluid.velocity` (pressure correction), `fluid.pressure` | predicted velocities |
+/// | `advect` | `fluid.position` | velocities |
+/// | (`boundary-correction`) | positions and velocities near walls | positions |
+/// | `stability` | nothing (stops the run) | positions, velocities |
+///
+/// What this means for a user stage:
+///
+/// - **A force** goes *after* `forces` and *before* `time-step`, and *adds* to
+///   `fluid.acceleration` (m/s^2, per unit mass). A stage before `forces` has no effect on the
+///   accelerations, since `forces` overwrites them; one after `predict` acts only in the next
+///   step.
+/// - **Neighbour data** (`world.neighborhood`, [`World::parts`] for a
+///   [`sph_solvers::StepContext`]) is valid from `kernel` until `advect` moves the particles.
+///   Particle indices change when `neighbors` reorders the particles; `fluid.id` is stable.
+/// - **Per-particle fields of a stage's own** go into `fluid.scalars`
+///   ([`sph_solvers::FluidParticles::scalar_mut_or_insert`]): they are reordered with the
+///   particles and written into the frames.
+/// - **Errors** of a stage's own are reported with [`SimError::stage`], which keeps the error's
+///   chain of causes.
 pub trait Stage: Send {
     /// Name, used for timing reports and to address the stage in the pipeline.
     fn name(&self) -> &'static str;
@@ -28,7 +63,11 @@ pub trait Stage: Send {
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError>;
 }
 
-/// An ordered list of stages.
+/// An ordered list of stages, addressed by name.
+///
+/// Edits that name a stage the pipeline does not have fail with an error that names it and
+/// lists the stages present; an insertion or replacement hands the rejected stage back inside
+/// the error ([`PipelineError::into_stage`]).
 #[derive(Default)]
 pub struct Pipeline {
     stages: Vec<Box<dyn Stage>>,
@@ -50,50 +89,65 @@ impl Pipeline {
         self.stages.iter().map(|s| s.name()).collect()
     }
 
+    /// Whether the pipeline has a stage called `name`.
+    pub fn contains(&self, name: &str) -> bool {
+        self.position(name).is_some()
+    }
+
     fn position(&self, name: &str) -> Option<usize> {
         self.stages.iter().position(|s| s.name() == name)
     }
 
-    /// Inserts `stage` before the stage called `name`; returns the stage back if there is none.
+    /// The index of the stage `name`, or the error that hands `stage` back.
+    fn position_for(
+        &self,
+        name: &str,
+        stage: Box<dyn Stage>,
+    ) -> Result<(usize, Box<dyn Stage>), PipelineError> {
+        match self.position(name) {
+            Some(i) => Ok((i, stage)),
+            None => Err(PipelineError::new(name, self.names(), stage)),
+        }
+    }
+
+    /// Inserts `stage` before the stage called `name`.
     pub fn insert_before(
         &mut self,
         name: &str,
         stage: Box<dyn Stage>,
-    ) -> Result<(), Box<dyn Stage>> {
-        match self.position(name) {
-            Some(i) => {
-                self.stages.insert(i, stage);
-                Ok(())
-            }
-            None => Err(stage),
-        }
+    ) -> Result<(), PipelineError> {
+        let (i, stage) = self.position_for(name, stage)?;
+        self.stages.insert(i, stage);
+        Ok(())
     }
 
-    /// Inserts `stage` after the stage called `name`; returns the stage back if there is none.
-    pub fn insert_after(
-        &mut self,
-        name: &str,
-        stage: Box<dyn Stage>,
-    ) -> Result<(), Box<dyn Stage>> {
-        match self.position(name) {
-            Some(i) => {
-                self.stages.insert(i + 1, stage);
-                Ok(())
-            }
-            None => Err(stage),
-        }
+    /// Inserts `stage` after the stage called `name`.
+    pub fn insert_after(&mut self, name: &str, stage: Box<dyn Stage>) -> Result<(), PipelineError> {
+        let (i, stage) = self.position_for(name, stage)?;
+        self.stages.insert(i + 1, stage);
+        Ok(())
     }
 
     /// Replaces the stage called `name`, returning the old one.
-    pub fn replace(&mut self, name: &str, stage: Box<dyn Stage>) -> Option<Box<dyn Stage>> {
-        let i = self.position(name)?;
-        Some(std::mem::replace(&mut self.stages[i], stage))
+    pub fn replace(
+        &mut self,
+        name: &str,
+        stage: Box<dyn Stage>,
+    ) -> Result<Box<dyn Stage>, PipelineError> {
+        let (i, stage) = self.position_for(name, stage)?;
+        Ok(std::mem::replace(&mut self.stages[i], stage))
     }
 
-    /// Removes the stage called `name`.
-    pub fn remove(&mut self, name: &str) -> Option<Box<dyn Stage>> {
-        let i = self.position(name)?;
-        Some(self.stages.remove(i))
+    /// Removes the stage called `name`, returning it.
+    pub fn remove(&mut self, name: &str) -> Result<Box<dyn Stage>, UnknownStage> {
+        match self.position(name) {
+            Some(i) => Ok(self.stages.remove(i)),
+            None => Err(UnknownStage {
+                missing: name.to_string(),
+                present: self.names(),
+                rejected: None,
+            }),
+        }
     }
 
     /// Runs every stage once, timing each.
@@ -236,15 +290,16 @@ impl Stage for KernelEvaluation {
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         let h = world.neighborhood.support_radius;
-        self.kernel.visit(
-            h,
-            EvaluateKernel {
-                neighborhood: &mut world.neighborhood,
-                fluid: &world.fluid.position,
-                boundary: &world.boundary.position,
-            },
-        );
-        Ok(())
+        self.kernel
+            .visit(
+                h,
+                EvaluateKernel {
+                    neighborhood: &mut world.neighborhood,
+                    fluid: &world.fluid.position,
+                    boundary: &world.boundary.position,
+                },
+            )
+            .map_err(|e| SimError::stage(self.name(), e))
     }
 }
 

@@ -123,15 +123,18 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
     let mean: Vec<Real> = (0..n)
         .map(|i| p_sum[f.id[i] as usize] / samples as Real)
         .collect();
-    let smooth = scene.kernel.visit(
-        h,
-        Interpolant {
-            positions: &f.position,
-            volumes: &volumes,
-            values: &mean,
-            periodicity: sim.world().neighborhood.periodicity,
-        },
-    );
+    let smooth = scene
+        .kernel
+        .visit(
+            h,
+            Interpolant {
+                positions: &f.position,
+                volumes: &volumes,
+                values: &mean,
+                periodicity: sim.world().neighborhood.periodicity,
+            },
+        )
+        .expect("valid support radius");
     let (mut num, mut den, mut rho, mut count) = (0.0, 0.0, 0.0, 0usize);
     for (i, p) in smooth.iter().enumerate() {
         let y = f.position[i].y;

@@ -5,6 +5,29 @@ use sph_kernels::math::{Real, Vector};
 
 use crate::Neighborhood;
 
+/// One neighbour of a fluid particle `i`, as the pair loops [`StepContext::fluid_pairs`],
+/// [`StepContext::ghost_pairs`] and [`StepContext::boundary_pairs`] hand it over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NeighborPair {
+    /// Index of the neighbour in its own set (fluid particles, ghosts or boundary particles).
+    pub index: usize,
+    /// `x_i - x_j`, on periodic axes the minimum image (the separation the kernel was
+    /// evaluated at).
+    pub separation: Vector,
+    /// `W(x_i - x_j)`.
+    pub w: Real,
+    /// `grad W(x_i - x_j)` with respect to `x_i`.
+    pub grad: Vector,
+}
+
+impl NeighborPair {
+    /// `|x_i - x_j|`.
+    #[inline(always)]
+    pub fn distance(&self) -> Real {
+        self.separation.length()
+    }
+}
+
 /// Read-only inputs of a solver call in one time step.
 #[derive(Debug, Clone, Copy)]
 pub struct StepContext<'a> {
@@ -73,5 +96,63 @@ impl<'a> StepContext<'a> {
         for ((&j, &wv), &gv) in nb.fluid.neighbors(i).iter().zip(w).zip(g) {
             f(j as usize, wv, gv);
         }
+    }
+
+    /// Calls `f` with every fluid neighbour of fluid particle `i`, `positions` being the fluid
+    /// positions the neighbourhood was built from. The separation is the one the kernel was
+    /// evaluated at, computed here rather than by each caller; loops that do not need it use
+    /// [`StepContext::for_fluid`].
+    #[inline(always)]
+    pub fn fluid_pairs(&self, i: usize, positions: &[Vector], mut f: impl FnMut(NeighborPair)) {
+        let per = self.neighborhood.periodicity;
+        let xi = positions[i];
+        self.for_fluid(i, |j, w, grad| {
+            f(NeighborPair {
+                index: j,
+                separation: per.separation(xi, positions[j]),
+                w,
+                grad,
+            })
+        });
+    }
+
+    /// Calls `f(pair, s)` with every ghost neighbour of fluid particle `i` (`pair.index` the
+    /// ghost, `s` its source particle); `positions` are the fluid positions.
+    #[inline(always)]
+    pub fn ghost_pairs(
+        &self,
+        i: usize,
+        positions: &[Vector],
+        mut f: impl FnMut(NeighborPair, usize),
+    ) {
+        let per = self.neighborhood.periodicity;
+        let xi = positions[i];
+        let ghosts = &self.neighborhood.ghosts.position;
+        self.for_ghost(i, |g, s, w, grad| {
+            let pair = NeighborPair {
+                index: g,
+                separation: per.separation(xi, ghosts[g]),
+                w,
+                grad,
+            };
+            f(pair, s)
+        });
+    }
+
+    /// Calls `f` with every boundary neighbour of fluid particle `i`; `positions` are the
+    /// fluid positions.
+    #[inline(always)]
+    pub fn boundary_pairs(&self, i: usize, positions: &[Vector], mut f: impl FnMut(NeighborPair)) {
+        let per = self.neighborhood.periodicity;
+        let xi = positions[i];
+        let xb = &self.boundary.position;
+        self.for_boundary(i, |b, w, grad| {
+            f(NeighborPair {
+                index: b,
+                separation: per.separation(xi, xb[b]),
+                w,
+                grad,
+            })
+        });
     }
 }

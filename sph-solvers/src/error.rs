@@ -5,7 +5,9 @@ use thiserror::Error;
 
 /// What can go wrong inside a solver on valid input: the simulation went unstable or left the
 /// range the solver can handle. Each variant names the particle (by stable id) where it applies.
-#[derive(Debug, Clone, PartialEq, Error)]
+/// Solvers of user code report their own errors as [`SolverError::Custom`].
+#[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum SolverError {
     /// A particle's density or pressure is not finite.
     #[error("non-finite {quantity} at particle id {id}")]
@@ -45,6 +47,28 @@ pub enum SolverError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A solver of user code failed with an error of its own (see [`SolverError::custom`]).
+    #[error("solver `{solver}` failed")]
+    Custom {
+        /// The solver's name ([`crate::PressureSolver::name`], [`crate::ViscositySolver::name`]).
+        solver: &'static str,
+        /// The solver's error, with its own causes.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync + 'static>,
+    },
+}
+
+impl SolverError {
+    /// The error `source` of the solver called `solver`, for solvers outside this crate.
+    pub fn custom(
+        solver: &'static str,
+        source: impl Into<Box<dyn std::error::Error + Send + Sync + 'static>>,
+    ) -> Self {
+        SolverError::Custom {
+            solver,
+            source: source.into(),
+        }
+    }
 }
 
 /// `Ok` for a positive finite parameter, else [`SolverError::InvalidParameter`].

@@ -35,7 +35,6 @@ pub fn velocity_gradient(
     i: usize,
 ) -> Matrix {
     let nb = ctx.neighborhood;
-    let per = nb.periodicity;
     let no_slip = wall == WallFriction::NoSlip;
     let (x, v, m, rho) = (
         &fluid.position,
@@ -43,7 +42,7 @@ pub fn velocity_gradient(
         &fluid.mass,
         &fluid.density,
     );
-    let (xi, vi) = (x[i], v[i]);
+    let vi = v[i];
     let mut l = Matrix::ZERO;
     let mut s = Matrix::ZERO;
     let mut add = |volume: Real, xji: Vector, vji: Vector, g: Vector| {
@@ -51,30 +50,23 @@ pub fn velocity_gradient(
         l += outer(vg, xji);
         s += outer(vg, vji);
     };
-    ctx.for_fluid(i, |j, _, g| {
-        add(m[j] / rho[j], -per.separation(xi, x[j]), v[j] - vi, g);
+    ctx.fluid_pairs(i, x, |p| {
+        let j = p.index;
+        add(m[j] / rho[j], -p.separation, v[j] - vi, p.grad);
     });
-    ctx.for_ghost(i, |gh, src, _, g| {
+    ctx.ghost_pairs(i, x, |p, src| {
         let image = if no_slip {
-            nb.ghosts.no_slip_image(gh, v[src])
+            nb.ghosts.no_slip_image(p.index, v[src])
         } else {
-            nb.ghosts.mirror(gh, v[src])
+            nb.ghosts.mirror(p.index, v[src])
         };
-        add(
-            m[src] / rho[src],
-            -per.separation(xi, nb.ghosts.position[gh]),
-            image - vi,
-            g,
-        );
+        add(m[src] / rho[src], -p.separation, image - vi, p.grad);
     });
-    let (xb, vb, vol) = (
-        &ctx.boundary.position,
-        &ctx.boundary.velocity,
-        &ctx.boundary.volume,
-    );
-    ctx.for_boundary(i, |b, _, g| {
+    let (vb, vol) = (&ctx.boundary.velocity, &ctx.boundary.volume);
+    ctx.boundary_pairs(i, x, |p| {
+        let b = p.index;
         let vbi = if no_slip { vb[b] - vi } else { Vector::ZERO };
-        add(vol[b], -per.separation(xi, xb[b]), vbi, g);
+        add(vol[b], -p.separation, vbi, p.grad);
     });
     let det = l.determinant();
     if det.is_finite() && det > MIN_CORRECTION_DETERMINANT {

@@ -409,7 +409,6 @@ impl ViscositySolver for ArtificialViscosity {
         let eta2 = 0.01 * h * h;
         let coefficient = self.alpha * self.speed_of_sound * h;
         let no_slip = self.wall == WallFriction::NoSlip;
-        let per = nb.periodicity;
         let ghosts = &nb.ghosts;
         let (x, v, m, rho) = (
             &fluid.position,
@@ -417,42 +416,38 @@ impl ViscositySolver for ArtificialViscosity {
             &fluid.mass,
             &fluid.density,
         );
-        let (xb, vb, vol) = (
-            &ctx.boundary.position,
-            &ctx.boundary.velocity,
-            &ctx.boundary.volume,
-        );
+        let (vb, vol) = (&ctx.boundary.velocity, &ctx.boundary.volume);
         fluid
             .acceleration
             .par_iter_mut()
             .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, a)| {
-                let (xi, vi, rhoi) = (x[i], v[i], rho[i]);
+                let (vi, rhoi) = (v[i], rho[i]);
                 let mut sum = Vector::ZERO;
-                ctx.for_fluid(i, |j, _, g| {
-                    let xij = per.separation(xi, x[j]);
+                ctx.fluid_pairs(i, x, |p| {
+                    let (j, xij) = (p.index, p.separation);
                     let vx = (vi - v[j]).dot(xij);
                     if vx < 0.0 {
                         let mu = vx / (xij.length_squared() + eta2);
-                        sum += (2.0 * m[j] / (rhoi + rho[j]) * mu) * g;
+                        sum += (2.0 * m[j] / (rhoi + rho[j]) * mu) * p.grad;
                     }
                 });
-                ctx.for_ghost(i, |gh, s, _, g| {
-                    let xig = per.separation(xi, ghosts.position[gh]);
-                    let vx = (vi - ghosts.mirror(gh, v[s])).dot(xig);
+                ctx.ghost_pairs(i, x, |p, s| {
+                    let xig = p.separation;
+                    let vx = (vi - ghosts.mirror(p.index, v[s])).dot(xig);
                     if vx < 0.0 {
                         let mu = vx / (xig.length_squared() + eta2);
-                        sum += (2.0 * m[s] / (rhoi + rho[s]) * mu) * g;
+                        sum += (2.0 * m[s] / (rhoi + rho[s]) * mu) * p.grad;
                     }
                 });
                 if no_slip {
-                    ctx.for_boundary(i, |b, _, g| {
-                        let xib = per.separation(xi, xb[b]);
-                        let vx = (vi - vb[b]).dot(xib);
+                    ctx.boundary_pairs(i, x, |p| {
+                        let xib = p.separation;
+                        let vx = (vi - vb[p.index]).dot(xib);
                         if vx < 0.0 {
                             let mu = vx / (xib.length_squared() + eta2);
-                            sum += (vol[b] * mu) * g;
+                            sum += (vol[p.index] * mu) * p.grad;
                         }
                     });
                 }

@@ -9,7 +9,7 @@ pub fn prepared(scene: &Scene) -> Simulation {
     let mut sim = Simulation::new(scene).expect("valid scene");
     for name in sim.stage_names() {
         if !matches!(name, "neighbors" | "kernel" | "density") {
-            sim.pipeline_mut().remove(name);
+            sim.pipeline_mut().remove(name).expect("a listed stage");
         }
     }
     sim.step().expect("prepare");

@@ -1,0 +1,259 @@
+//! What a program that embeds the crates meets: the examples of `examples/` (run here, since
+//! `cargo test` only compiles examples), pipeline edits and their errors, and errors of user
+//! stages and solvers with their chain of causes.
+
+use std::error::Error;
+
+use sph_sim::{SimError, Simulation, Stage, StepStats, UnknownStage, World};
+
+#[allow(dead_code)]
+#[path = "../examples/custom_stage.rs"]
+mod custom_stage;
+
+#[allow(dead_code)]
+#[path = "../examples/custom_viscosity.rs"]
+mod custom_viscosity;
+
+#[allow(dead_code)]
+#[path = "../examples/custom_pressure.rs"]
+mod custom_pressure;
+
+/// The messages of an error and its causes, outermost first.
+fn chain(error: &(dyn Error + 'static)) -> Vec<String> {
+    let mut out = vec![error.to_string()];
+    let mut cause = error.source();
+    while let Some(e) = cause {
+        out.push(e.to_string());
+        cause = e.source();
+    }
+    out
+}
+
+/// No level of a chain repeats the message of its cause (so printing the chain prints each
+/// once).
+fn assert_no_repetition(levels: &[String]) {
+    for pair in levels.windows(2) {
+        assert!(
+            !pair[0].contains(&pair[1]),
+            "`{}` repeats `{}`",
+            pair[0],
+            pair[1]
+        );
+    }
+}
+
+#[test]
+fn custom_stage_after_forces_drives_the_fluid() {
+    let out = custom_stage::run().expect("example runs");
+    let expected = out.acceleration * out.time;
+    assert!(out.time > 0.04, "ran to {}", out.time);
+    assert!(
+        (out.mean_velocity - expected).length() <= 1e-9 * expected.length(),
+        "mean velocity {} against a t = {expected}",
+        out.mean_velocity
+    );
+}
+
+#[test]
+fn a_stage_before_forces_has_no_effect() {
+    // The documented contract: `forces` overwrites the accelerations.
+    let out = custom_stage::run_with_push_after("density").expect("runs");
+    assert!(
+        out.mean_velocity.length() < 1e-12,
+        "mean velocity {}",
+        out.mean_velocity
+    );
+}
+
+#[test]
+fn custom_viscosity_model_sets_the_viscosity() {
+    use sph_sim::ViscosityModel;
+    let out = custom_viscosity::run().expect("example runs");
+    assert!(out.stages.contains(&"strain-rate") && out.stages.contains(&"rheology"));
+    let b = out.model.bounds();
+    // At rest the model gives its zero-shear viscosity; the collapse shears and thins it.
+    assert!(
+        (out.first_mean - b.max).abs() <= 1e-9 * b.max,
+        "{}",
+        out.first_mean
+    );
+    assert!(
+        out.last_mean >= b.min && out.last_mean < 0.5 * b.max,
+        "{}",
+        out.last_mean
+    );
+    assert!(out.largest_mismatch <= 1e-15, "{}", out.largest_mismatch);
+}
+
+#[test]
+fn custom_viscosity_model_rejects_bad_parameters_and_materials() {
+    use custom_viscosity::ExponentialThinning;
+    let e = ExponentialThinning::new(1e-5, 1e-4, 1.0).expect_err("nu_0 < nu_inf");
+    assert_eq!(e.name, "nu_0");
+    let wrapped = SimError::model(ExponentialThinning::NAME, e);
+    let levels = chain(&wrapped);
+    assert_eq!(levels.len(), 2, "{levels:?}");
+    assert!(levels[0].contains(ExponentialThinning::NAME) && levels[1].contains("nu_0"));
+    assert_no_repetition(&levels);
+
+    let model = std::sync::Arc::new(ExponentialThinning::new(1e-4, 1e-5, 1.0).expect("valid"));
+    let scene = custom_viscosity::scene().expect("scene");
+    let err = Simulation::with_viscosity_models(&scene, &[("paste", model)])
+        .err()
+        .expect("no material paste")
+        .to_string();
+    assert!(err.contains("paste") && err.contains("paint"), "{err}");
+}
+
+#[test]
+fn custom_pressure_solver_holds_the_water_up() {
+    let out = custom_pressure::run().expect("example runs");
+    assert!(out.max_density_error < 0.02, "{}", out.max_density_error);
+    let ratio = out.max_pressure / out.hydrostatic_floor;
+    assert!(
+        ratio > 0.5 && ratio < 2.0,
+        "pressure {} Pa",
+        out.max_pressure
+    );
+    assert!(out.max_speed < 0.5, "{}", out.max_speed);
+}
+
+#[test]
+fn custom_pressure_solver_error_keeps_its_chain() {
+    let mut sim = custom_pressure::simulation().expect("builds");
+    sim.world_mut().fluid.mass[3] = sph_sim::Real::NAN;
+    let err = sim
+        .step()
+        .map(|_| ())
+        .expect_err("a NaN mass gives a NaN pressure");
+    let SimError::Solver { step, source, .. } = &err else {
+        panic!("unexpected error {err:?}");
+    };
+    assert_eq!(*step, 1);
+    assert!(
+        matches!(source, sph_sim::SolverError::Custom { solver, .. } if *solver == "linear-eos")
+    );
+    let levels = chain(&err);
+    assert_eq!(levels.len(), 3, "{levels:?}");
+    assert!(levels[0].contains("step 1"), "{levels:?}");
+    assert!(levels[1].contains("linear-eos"), "{levels:?}");
+    assert!(levels[2].contains("not finite"), "{levels:?}");
+    assert_no_repetition(&levels);
+}
+
+/// A stage that is not `Debug`, failing with an error of its own that has a cause.
+struct Probe {
+    text: &'static str,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("probe reading `{text}` is not a number")]
+struct ProbeError {
+    text: &'static str,
+    #[source]
+    source: std::num::ParseFloatError,
+}
+
+impl Stage for Probe {
+    fn name(&self) -> &'static str {
+        "probe"
+    }
+
+    fn run(&mut self, _world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        let text = self.text;
+        text.parse::<f64>()
+            .map_err(|source| SimError::stage(self.name(), ProbeError { text, source }))?;
+        Ok(())
+    }
+}
+
+fn small_simulation() -> Simulation {
+    let scene = custom_stage::scene().expect("scene");
+    Simulation::new(&scene).expect("builds")
+}
+
+#[test]
+fn a_user_stage_error_arrives_with_its_chain() {
+    let mut sim = small_simulation();
+    sim.pipeline_mut()
+        .insert_after("forces", Box::new(Probe { text: "1.5" }))
+        .expect("forces is a stage");
+    sim.step().expect("a number parses");
+    sim.pipeline_mut()
+        .replace("probe", Box::new(Probe { text: "warm" }))
+        .expect("probe is a stage");
+    let err = sim.step().map(|_| ()).expect_err("`warm` does not parse");
+    assert_eq!(sim.steps(), 1, "the failed step does not count");
+    let SimError::Stage { stage, source } = &err else {
+        panic!("unexpected error {err:?}");
+    };
+    assert_eq!(*stage, "probe");
+    let probe = source
+        .downcast_ref::<ProbeError>()
+        .expect("the stage's own error");
+    assert_eq!(probe.text, "warm");
+    let levels = chain(&err);
+    assert_eq!(
+        levels,
+        [
+            "stage `probe` failed".to_string(),
+            "probe reading `warm` is not a number".to_string(),
+            "warm".parse::<f64>().unwrap_err().to_string(),
+        ]
+    );
+    assert_no_repetition(&levels);
+}
+
+#[test]
+fn pipeline_edits_name_the_missing_stage() {
+    let mut sim = small_simulation();
+    let before = sim.stage_names();
+    let err = sim
+        .pipeline_mut()
+        .insert_after("forcez", Box::new(Probe { text: "1" }))
+        .expect_err("no stage forcez");
+    assert_eq!(sim.stage_names(), before, "nothing inserted");
+    assert_eq!(err.unknown.missing, "forcez");
+    assert_eq!(err.unknown.present, before);
+    assert_eq!(err.unknown.rejected, Some("probe"));
+    let text = err.to_string();
+    assert!(
+        text.contains("`forcez`") && text.contains("`probe`") && text.contains("forces"),
+        "{text}"
+    );
+    // Debug does not need the stage to be Debug; it names the stage.
+    assert!(format!("{err:?}").contains("probe"));
+    // The rejected stage comes back and can go where it belongs.
+    let stage = err.into_stage();
+    sim.pipeline_mut()
+        .insert_before("time-step", stage)
+        .expect("time-step is a stage");
+    let names = sim.stage_names();
+    let at = |n: &str| names.iter().position(|&s| s == n).expect("present");
+    assert_eq!(at("probe") + 1, at("time-step"));
+
+    let err = sim
+        .pipeline_mut()
+        .remove("nothing")
+        .map(|_| ())
+        .expect_err("absent");
+    assert_eq!(
+        err,
+        UnknownStage {
+            missing: "nothing".into(),
+            present: names.clone(),
+            rejected: None,
+        }
+    );
+    assert!(err.to_string().contains("`nothing`"));
+    let err = sim
+        .pipeline_mut()
+        .replace("nothing", Box::new(Probe { text: "1" }))
+        .map(|_| ())
+        .expect_err("absent");
+    // Into SimError with `?`, for functions that return it.
+    let as_sim: SimError = err.into();
+    assert!(matches!(&as_sim, SimError::Pipeline(u) if u.missing == "nothing"));
+    assert!(sim.pipeline_mut().remove("probe").is_ok());
+    assert!(!sim.pipeline_mut().contains("probe"));
+}
