@@ -128,7 +128,7 @@ pub enum SimError {
     /// The simulation went unstable.
     #[error(transparent)]
     Unstable(#[from] InstabilityError),
-    /// A solver failed (stable ids and parameters named in the message).
+    /// A solver failed; the cause (`source`) names the particle by stable id or the parameter.
     #[error("solver failed at step {step}, t = {time:.6} s")]
     Solver {
         /// Step number.
