@@ -320,7 +320,7 @@ fn ctrl_c_ends_the_run_cleanly_with_status_130() {
     // The interrupted run left its state, and `sph resume` continues it by a little.
     let checkpoint = sph_sim::Checkpoint::read(&out_dir.join("checkpoint.bin"))
         .expect("an interrupted run writes a checkpoint");
-    let end = format!("{}", checkpoint.time() as f64 + 0.01);
+    let end = format!("{}", checkpoint.time() + 0.01);
     let resumed = sph(&dir, &["resume", arg(&out_dir), "--end-time", &end, "-q"]);
     assert!(
         resumed.status.success(),
