@@ -306,7 +306,7 @@ fn print_settings(sim: &Simulation, origin: &str, out: &Path, write_frames: bool
     );
     println!("  pressure        {}", json!(&scene.pressure));
     println!("  time step       {}", json!(&scene.time_step));
-    if !world.viscosity.is_empty() {
+    if !world.forces.is_empty() {
         println!("  viscosity       {}", json!(&scene.viscosity));
     } else {
         println!("  viscosity       none (inviscid materials)");

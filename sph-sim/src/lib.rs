@@ -93,8 +93,8 @@ pub use sph_kernels::{Kernel, KernelChoice};
 pub use sph_rheology::{Trend, ViscosityBounds, ViscosityModel};
 #[doc(inline)]
 pub use sph_solvers::{
-    FluidParticles, NeighborPair, Neighborhood, PressureSolver, SolveReport, SolverError,
-    StepContext, ViscositySolver,
+    FluidParticles, ForceReport, NeighborPair, Neighborhood, NonPressureForce, PressureSolver,
+    SolveReport, SolverError, StepContext,
 };
 
 // The crate names of the previous release (`sph_sim::sph_solvers::...`).

@@ -8,8 +8,8 @@ use sph_kernels::math::{Aabb, Real, Vector};
 use sph_kernels::{Kernel, KernelVisitor};
 use sph_neighbors::{NeighborLists, Periodicity};
 use sph_solvers::{
-    ArtificialViscosity, Dfsph, DfsphParams, ExplicitViscosity, FluidParticles, PairMean,
-    PressureSolver, TimeStepping, ViscositySolver, WallFriction, Wcsph, WcsphParams,
+    ArtificialViscosity, Dfsph, DfsphParams, ExplicitViscosity, FluidParticles, NonPressureForce,
+    PairMean, PressureSolver, TimeStepping, WallFriction, Wcsph, WcsphParams,
 };
 
 use crate::scene::{
@@ -703,7 +703,7 @@ pub(crate) struct Built {
     pub domain: Option<Aabb>,
     pub max_speed: Real,
     pub pressure: Box<dyn PressureSolver>,
-    pub viscosity: Vec<Box<dyn ViscositySolver>>,
+    pub viscosity: Vec<Box<dyn NonPressureForce>>,
     /// Per material, its model where the viscosity depends on the shear rate; `None` when
     /// every material is Newtonian (the scene then has no strain-rate and rheology stages).
     pub rheology: Option<Vec<Option<Arc<dyn ViscosityModel>>>>,
@@ -1083,7 +1083,7 @@ pub(crate) fn build(
         WallCondition::NoSlip => WallFriction::NoSlip,
         WallCondition::Slip => WallFriction::Slip,
     };
-    let mut viscosity: Vec<Box<dyn ViscositySolver>> = Vec::new();
+    let mut viscosity: Vec<Box<dyn NonPressureForce>> = Vec::new();
     if initial_viscosity.iter().any(|&nu| nu > 0.0) {
         struct Normalised {
             wall: WallFriction,

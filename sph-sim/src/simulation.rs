@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use sph_kernels::math::{Real, Vector};
 use sph_rheology::ViscosityModel;
-use sph_solvers::{FluidParticles, Neighborhood};
+use sph_solvers::{FluidParticles, Neighborhood, NonPressureForce};
 
 use crate::scene::Scene;
 use crate::stages::{
@@ -93,7 +93,7 @@ impl Simulation {
             walls: built.walls,
             neighborhood,
             pressure: built.pressure,
-            viscosity: built.viscosity,
+            forces: built.viscosity,
             time_stepping: built.time_stepping,
             gravity: crate::setup::v(scene.gravity),
             gravity_ramp: scene.gravity_ramp,
@@ -294,6 +294,15 @@ impl Simulation {
     /// Mutable world, for user code between steps.
     pub fn world_mut(&mut self) -> &mut World {
         &mut self.world
+    }
+
+    /// Adds a non-pressure force of user code after the scene's own (the viscosity): the
+    /// `forces` stage adds its acceleration after theirs in every step, and the `time-step`
+    /// stage honours its [`NonPressureForce::max_time_step`]. Checkpoints record the forces
+    /// by name, so a run restored with [`Simulation::restore`] needs the same forces added
+    /// before.
+    pub fn add_force(&mut self, force: impl NonPressureForce + 'static) {
+        self.world.forces.push(Box::new(force));
     }
 
     /// The pipeline, to insert, replace or remove stages.

@@ -7,7 +7,10 @@
 use sph_kernels::math::{Real, Vector};
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_neighbors::{CompactHashGrid, morton_permutation};
-use sph_solvers::{Neighborhood, SavedState, StateError, compute_density, parallel};
+use sph_solvers::{
+    Neighborhood, SavedState, StateError, apply_non_pressure_forces, compute_density,
+    force_time_step_bounds, parallel,
+};
 
 use crate::{InstabilityError, PipelineError, SimError, StepStats, UnknownStage, World};
 
@@ -34,7 +37,7 @@ fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> 
 /// | `density` | `fluid.density` | masses, kernel cache |
 /// | `divergence` / `equation-of-state` | `fluid.velocity` (DFSPH), `fluid.pressure` (WCSPH) | density |
 /// | (`strain-rate`, `rheology`) | fields `shear_rate`, `fluid.viscosity` | velocities |
-/// | `forces` | `fluid.acceleration`: **overwritten** with gravity, then viscosity added | velocities, viscosity |
+/// | `forces` | `fluid.acceleration`: **overwritten** with gravity, then each of `world.forces` added | what each force `reads` |
 /// | `time-step` | `world.dt`, `world.flow_dt` | velocities, accelerations |
 /// | `predict` | `fluid.velocity += dt * acceleration` | accelerations |
 /// | `pressure` | `fluid.velocity` (pressure correction), `fluid.pressure` | predicted velocities |
@@ -44,10 +47,12 @@ fn solver_failed(step: u64, time: Real) -> impl Fn(sph_solvers::SolverError) -> 
 ///
 /// What this means for a user stage:
 ///
-/// - **A force** goes *after* `forces` and *before* `time-step`, and *adds* to
-///   `fluid.acceleration` (m/s^2, per unit mass). A stage before `forces` has no effect on the
-///   accelerations, since `forces` overwrites them; one after `predict` acts only in the next
-///   step.
+/// - **A force** is best a [`sph_solvers::NonPressureForce`] in `world.forces`
+///   ([`crate::Simulation::add_force`]): `forces` adds it after gravity and the viscosity, and
+///   `time-step` honours its bound. As a stage it goes *after* `forces` and *before*
+///   `time-step`, and *adds* to `fluid.acceleration` (m/s^2, per unit mass). A stage before
+///   `forces` has no effect on the accelerations, since `forces` overwrites them; one after
+///   `predict` acts only in the next step.
 /// - **Neighbour data** (`world.neighborhood`, [`World::parts`] for a
 ///   [`sph_solvers::StepContext`]) is valid from `kernel` until `advect` moves the particles.
 ///   Particle indices change when `neighbors` reorders the particles; `fluid.id` is stable.
@@ -261,8 +266,8 @@ impl Stage for NeighborSearch {
             let perm = morton_permutation(&world.fluid.position, h);
             world.fluid.permute(&perm);
             world.pressure.reorder(&perm);
-            for visc in &mut world.viscosity {
-                visc.reorder(&perm);
+            for force in &mut world.forces {
+                force.reorder(&perm);
             }
         }
         let periodicity = world.neighborhood.periodicity;
@@ -408,8 +413,9 @@ impl Stage for PressureStart {
     }
 }
 
-/// Non-pressure accelerations: gravity (body force), for viscous scenes the explicit viscosity
-/// solver, and the artificial viscosity where the scene has one.
+/// Non-pressure accelerations: gravity (body force), then every force of `world.forces` in
+/// order (for viscous scenes the explicit viscosity, the artificial viscosity where the scene
+/// has one, then the forces of user code).
 pub struct NonPressureForces;
 
 impl Stage for NonPressureForces {
@@ -418,15 +424,9 @@ impl Stage for NonPressureForces {
     }
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
-        let g = world.current_gravity();
-        world.fluid.acceleration.iter_mut().for_each(|a| *a = g);
         let fail = solver_failed(world.step, world.time);
         let parts = world.parts();
-        for visc in parts.viscosity {
-            visc.add_acceleration(parts.fluid, &parts.ctx)
-                .map_err(&fail)?;
-        }
-        Ok(())
+        apply_non_pressure_forces(parts.forces, parts.fluid, &parts.ctx).map_err(fail)
     }
 }
 
@@ -475,7 +475,7 @@ impl Stage for TimeStepSelection {
         });
         let r = world.particle_radius;
         let bounds = std::iter::once(world.pressure.max_time_step(r))
-            .chain(world.viscosity.iter().map(|v| v.max_time_step(f, r)));
+            .chain(force_time_step_bounds(&world.forces, f, r));
         let steer = match world.time_stepping {
             sph_solvers::TimeStepping::Adaptive { .. } if world.step > 1 => {
                 let it = world.last_pressure_iterations;
@@ -540,8 +540,9 @@ impl Stage for VelocityPrediction {
             .for_each(|(v, a)| *v += dt * *a);
         let fail = solver_failed(world.step, world.time);
         let parts = world.parts();
-        for visc in parts.viscosity {
-            visc.correct_velocity(parts.fluid, &parts.ctx)
+        for force in parts.forces {
+            force
+                .correct_velocity(parts.fluid, &parts.ctx)
                 .map_err(&fail)?;
         }
         Ok(())

@@ -4,7 +4,7 @@ use sph_boundary::{BoundaryParticles, MirrorWalls};
 use sph_kernels::KernelChoice;
 use sph_kernels::math::{Aabb, Real, Vector};
 use sph_solvers::{
-    FluidParticles, Neighborhood, PressureSolver, StepContext, TimeStepping, ViscositySolver,
+    FluidParticles, Neighborhood, NonPressureForce, PressureSolver, StepContext, TimeStepping,
 };
 
 /// Everything the stages of a [`crate::Pipeline`] read and write: particles, the step's
@@ -21,9 +21,10 @@ pub struct World {
     pub neighborhood: Neighborhood,
     /// Pressure solver.
     pub pressure: Box<dyn PressureSolver>,
-    /// Viscosity solvers in the order they act (the material's viscosity, then an artificial
-    /// viscosity); empty for inviscid scenes.
-    pub viscosity: Vec<Box<dyn ViscositySolver>>,
+    /// Non-pressure forces in the order the `forces` stage adds them after gravity: the
+    /// material's viscosity, then an artificial viscosity (empty for inviscid scenes), then
+    /// forces of user code pushed here ([`crate::Simulation::add_force`]).
+    pub forces: Vec<Box<dyn NonPressureForce>>,
     /// Time-step control.
     pub time_stepping: TimeStepping,
     /// Gravity / body force per unit mass (m/s^2).
@@ -61,8 +62,8 @@ pub struct WorldParts<'a> {
     pub fluid: &'a mut FluidParticles,
     /// The pressure solver.
     pub pressure: &'a mut dyn PressureSolver,
-    /// The viscosity solvers.
-    pub viscosity: &'a mut [Box<dyn ViscositySolver>],
+    /// The non-pressure forces.
+    pub forces: &'a mut [Box<dyn NonPressureForce>],
     /// Neighbourhood, boundary and step size.
     pub ctx: StepContext<'a>,
 }
@@ -75,7 +76,7 @@ impl World {
         WorldParts {
             fluid: &mut self.fluid,
             pressure: self.pressure.as_mut(),
-            viscosity: &mut self.viscosity,
+            forces: &mut self.forces,
             ctx: StepContext {
                 neighborhood: &self.neighborhood,
                 boundary: &self.boundary,

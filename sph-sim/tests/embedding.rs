@@ -65,6 +65,74 @@ fn a_stage_before_forces_has_no_effect() {
     );
 }
 
+/// The push of the `custom_stage` example as a non-pressure force, with a time-step bound.
+struct PushForce {
+    acceleration: sph_sim::Vector,
+    max_dt: sph_sim::Real,
+}
+
+impl sph_sim::NonPressureForce for PushForce {
+    fn name(&self) -> &'static str {
+        "push"
+    }
+
+    fn reads(&self) -> Vec<&str> {
+        Vec::new()
+    }
+
+    fn add_acceleration(
+        &mut self,
+        fluid: &mut sph_sim::FluidParticles,
+        _ctx: &sph_sim::StepContext,
+    ) -> Result<sph_sim::ForceReport, sph_sim::SolverError> {
+        for a in &mut fluid.acceleration {
+            *a += self.acceleration;
+        }
+        Ok(sph_sim::ForceReport::default())
+    }
+
+    fn max_time_step(
+        &self,
+        _fluid: &sph_sim::FluidParticles,
+        _particle_radius: sph_sim::Real,
+    ) -> Option<sph_sim::Real> {
+        Some(self.max_dt)
+    }
+}
+
+#[test]
+fn a_force_added_to_the_list_acts_as_the_stage_after_forces() {
+    let acceleration = sph_sim::Vector::new(2.0, 0.0, 0.0);
+    let mut staged = small_simulation();
+    staged
+        .pipeline_mut()
+        .insert_after("forces", Box::new(custom_stage::Push { acceleration }))
+        .expect("forces is a stage");
+    let mut listed = small_simulation();
+    listed.add_force(PushForce {
+        acceleration,
+        max_dt: sph_sim::Real::MAX,
+    });
+    for _ in 0..5 {
+        staged.step().expect("step with the push stage");
+        listed.step().expect("step with the push force");
+    }
+    assert!(listed.fluid().velocity.iter().any(|v| v.x > 0.0), "pushed");
+    assert_eq!(staged.fluid().velocity, listed.fluid().velocity);
+    assert_eq!(staged.fluid().position, listed.fluid().position);
+
+    // Its bound, a quarter of the step taken so far, binds the next step.
+    let dt = listed.world().dt;
+    let forces = &mut listed.world_mut().forces;
+    assert_eq!(forces.last().map(|f| f.name()), Some("push"), "added last");
+    *forces.last_mut().expect("the push") = Box::new(PushForce {
+        acceleration,
+        max_dt: 0.25 * dt,
+    });
+    let stats = listed.step().expect("a bounded step");
+    assert_eq!(stats.dt, 0.25 * dt);
+}
+
 #[test]
 fn custom_viscosity_model_sets_the_viscosity() {
     use sph_sim::ViscosityModel;

@@ -11,7 +11,7 @@ use common::{prepared, set_velocity};
 
 use sph_sim::scene::{PressureConfig, Scene};
 use sph_sim::{Material, Real, Simulation, Vector};
-use sph_solvers::{ArtificialViscosity, ExplicitViscosity, ViscositySolver, WallFriction};
+use sph_solvers::{ArtificialViscosity, ExplicitViscosity, NonPressureForce, WallFriction};
 
 const L: Real = 0.2;
 const R: Real = 0.005;
@@ -33,7 +33,7 @@ fn periodic_cube() -> Scene {
 }
 
 /// Calls `solver.add_acceleration` with accelerations zeroed first, returns them.
-fn viscous_acceleration(sim: &mut Simulation, solver: &mut dyn ViscositySolver) -> Vec<Vector> {
+fn viscous_acceleration(sim: &mut Simulation, solver: &mut dyn NonPressureForce) -> Vec<Vector> {
     let parts = sim.world_mut().parts();
     parts
         .fluid
@@ -84,13 +84,13 @@ fn quadratic_shear_error(ratio: Real, r: Real, stretch: [Real; 3], normalised: b
     let h = scene.support_radius();
     let mut sim = prepared(&scene);
     set_velocity(&mut sim, |x| Vector::new(x.y * x.y, 0.0, 0.0));
-    let mut solvers = std::mem::take(&mut sim.world_mut().viscosity);
+    let mut solvers = std::mem::take(&mut sim.world_mut().forces);
     let a = if normalised {
         viscous_acceleration(&mut sim, solvers[0].as_mut())
     } else {
         viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip))
     };
-    sim.world_mut().viscosity = std::mem::take(&mut solvers);
+    sim.world_mut().forces = std::mem::take(&mut solvers);
     let f = sim.fluid();
     let exact = Vector::new(2.0 * nu, 0.0, 0.0);
     let mut worst: Real = 0.0;
@@ -153,7 +153,7 @@ fn viscosity_conserves_linear_momentum() {
     let mut explicit = ExplicitViscosity::new(WallFriction::NoSlip);
     let mut artificial = ArtificialViscosity::new(0.1, 20.0).expect("parameters");
     for (name, solver) in [
-        ("explicit", &mut explicit as &mut dyn ViscositySolver),
+        ("explicit", &mut explicit as &mut dyn NonPressureForce),
         ("artificial", &mut artificial),
     ] {
         let a = viscous_acceleration(&mut sim, solver);
@@ -328,11 +328,7 @@ fn artificial_viscosity_from_the_scene_dissipates() {
             speed_of_sound: None,
         });
         let mut sim = Simulation::new(&scene).expect("valid scene");
-        let has_artificial = sim
-            .world()
-            .viscosity
-            .iter()
-            .any(|v| v.name() == "artificial");
+        let has_artificial = sim.world().forces.iter().any(|v| v.name() == "artificial");
         assert_eq!(has_artificial, alpha.is_some());
         while sim.time() < scene.end_time {
             sim.step().expect("stable");

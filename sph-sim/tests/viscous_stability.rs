@@ -70,7 +70,7 @@ fn limit() -> Real {
     let mut sim = with_noise(&scene(TimeStepConfig::Fixed { dt: 1.0e-9 }, 1.0));
     sim.step().expect("one tiny step");
     let w = sim.world();
-    w.viscosity[0]
+    w.forces[0]
         .max_time_step(&w.fluid, w.particle_radius)
         .expect("a viscous fluid has a bound")
 }

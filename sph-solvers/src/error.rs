@@ -50,7 +50,7 @@ pub enum SolverError {
     /// A solver of user code failed with an error of its own (see [`SolverError::custom`]).
     #[error("solver `{solver}` failed")]
     Custom {
-        /// The solver's name ([`crate::PressureSolver::name`], [`crate::ViscositySolver::name`]).
+        /// The solver's name ([`crate::PressureSolver::name`], [`crate::NonPressureForce::name`]).
         solver: &'static str,
         /// The solver's error, with its own causes.
         #[source]

@@ -1,7 +1,7 @@
-//! SPH solvers: pressure (WCSPH, DFSPH), explicit viscosity, the velocity gradient and shear
+//! SPH solvers: pressure (WCSPH, DFSPH), non-pressure forces (explicit and artificial viscosity), the velocity gradient and shear
 //! rate, density summation and time-step control, over structure-of-arrays fluid storage.
 //!
-//! Solvers are trait objects ([`PressureSolver`], [`ViscositySolver`]) chosen once per scene;
+//! Solvers are trait objects ([`PressureSolver`], [`NonPressureForce`]) chosen once per scene;
 //! inside them every neighbour loop reads kernel values precomputed per pair in the
 //! [`Neighborhood`], so the hot loops are monomorphic and inline. Code of its own loops over a
 //! particle's neighbours with [`StepContext::fluid_pairs`] (and the ghost and boundary
@@ -61,6 +61,7 @@ mod context;
 mod density;
 mod error;
 mod fluid;
+mod force;
 mod neighborhood;
 pub mod parallel;
 mod pressure;
@@ -73,11 +74,9 @@ pub use context::{NeighborPair, StepContext};
 pub use density::compute_density;
 pub use error::SolverError;
 pub use fluid::{FluidParticles, ScalarField};
+pub use force::{ForceReport, NonPressureForce, apply_non_pressure_forces, force_time_step_bounds};
 pub use neighborhood::{Neighborhood, PairKernel};
 pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};
 pub use saved_state::{SavedState, StateError};
 pub use timestep::TimeStepping;
-pub use viscosity::{
-    ArtificialViscosity, ExplicitViscosity, PairMean, ViscosityReport, ViscositySolver,
-    WallFriction,
-};
+pub use viscosity::{ArtificialViscosity, ExplicitViscosity, PairMean, WallFriction};

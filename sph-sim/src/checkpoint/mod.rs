@@ -4,7 +4,7 @@
 //! What the next step reads is in it: the clock (step, time, the previous step size and the
 //! flow's step, the last pressure iteration count, the next frame), every field of the fluid
 //! particles in their current (Morton) order, and the [`SavedState`] of the pressure solver,
-//! of each viscosity solver and of each pipeline stage. Everything else (boundary particles,
+//! of each non-pressure force (the viscosity solvers) and of each pipeline stage. Everything else (boundary particles,
 //! walls, solver settings, the pipeline itself) is rebuilt from the scene, whose resolved JSON
 //! the file carries: a checkpoint is restored only into the scene it was written for (the end
 //! time may differ, to run on).
@@ -17,7 +17,7 @@
 //!          | n u64 | id u32 x n | material u16 x n | position, velocity, acceleration (3 x n)
 //!          | density, pressure, mass, rest density, viscosity (n each)
 //!          | scalar fields: count, (name, n values) | pressure solver: name, state
-//!          | viscosity solvers: count, (name, state) | stages: count, (name, state)
+//!          | non-pressure forces: count, (name, state) | stages: count, (name, state)
 //! state: count, (name, length u64, values); strings: length u64 + UTF-8
 //! ```
 
@@ -116,7 +116,7 @@ pub struct Checkpoint {
     next_frame: u64,
     fluid: FluidParticles,
     pressure: (String, SavedState),
-    viscosity: Vec<(String, SavedState)>,
+    forces: Vec<(String, SavedState)>,
     stages: Vec<(String, SavedState)>,
 }
 
@@ -149,8 +149,8 @@ impl Checkpoint {
                 world.pressure.name().to_string(),
                 world.pressure.save_state(),
             ),
-            viscosity: world
-                .viscosity
+            forces: world
+                .forces
                 .iter()
                 .map(|v| (v.name().to_string(), v.save_state()))
                 .collect(),
@@ -226,7 +226,7 @@ impl Checkpoint {
             }
         };
         named(&mut p, &self.pressure);
-        for list in [&self.viscosity, &self.stages] {
+        for list in [&self.forces, &self.stages] {
             p.len(list.len());
             list.iter().for_each(|s| named(&mut p, s));
         }
@@ -346,13 +346,13 @@ impl Checkpoint {
         let mut lists = [Vec::new(), Vec::new()];
         for (list, what) in lists
             .iter_mut()
-            .zip(["the viscosity solvers", "the stages"])
+            .zip(["the non-pressure forces", "the stages"])
         {
             for _ in 0..d.len(16, what)? {
                 list.push(named(&mut d, what)?);
             }
         }
-        let [viscosity, stages] = lists;
+        let [forces, stages] = lists;
         if !d.is_empty() {
             return Err(CheckpointError::Invalid {
                 origin: origin.to_string(),
@@ -371,7 +371,7 @@ impl Checkpoint {
             next_frame,
             fluid,
             pressure,
-            viscosity,
+            forces,
             stages,
         })
     }
@@ -469,11 +469,11 @@ impl Checkpoint {
             .pressure
             .restore_state(state, n)
             .map_err(|e| invalid(&format!("pressure solver `{name}`"), e.to_string()))?;
-        let here: Vec<&str> = world.viscosity.iter().map(|v| v.name()).collect();
-        let saved: Vec<&str> = self.viscosity.iter().map(|(n, _)| n.as_str()).collect();
+        let here: Vec<&str> = world.forces.iter().map(|v| v.name()).collect();
+        let saved: Vec<&str> = self.forces.iter().map(|(n, _)| n.as_str()).collect();
         if here != saved {
             return Err(invalid(
-                "the viscosity solvers",
+                "the non-pressure forces",
                 format!(
                     "[{}] in the checkpoint, [{}] here",
                     saved.join(", "),
@@ -481,10 +481,10 @@ impl Checkpoint {
                 ),
             ));
         }
-        for (solver, (name, state)) in world.viscosity.iter_mut().zip(self.viscosity) {
-            solver
+        for (force, (name, state)) in world.forces.iter_mut().zip(self.forces) {
+            force
                 .restore_state(state, n)
-                .map_err(|e| invalid(&format!("viscosity solver `{name}`"), e.to_string()))?;
+                .map_err(|e| invalid(&format!("non-pressure force `{name}`"), e.to_string()))?;
         }
         pipeline
             .restore_states(self.stages)

@@ -1,107 +1,12 @@
-//! Viscosity solvers: the [`ViscositySolver`] trait and the explicit Laplacian solver.
+//! The explicit Laplacian viscosity of Morris, normalised on the particle lattice, and its
+//! stability bound.
 
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
+use super::{PairMean, WallFriction};
 use crate::parallel::CHUNK;
-use crate::{FluidParticles, SavedState, SolverError, StateError, StepContext};
-
-/// Outcome of one viscosity solver call.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ViscosityReport {
-    /// Iterations (0 for explicit solvers).
-    pub iterations: usize,
-    /// Final residual of iterative solvers (0 for explicit ones).
-    pub error: Real,
-}
-
-/// A viscosity solver. It reads the per-particle kinematic viscosity `fluid.viscosity` (filled by
-/// the material, later by rheology and temperature models) and is called at one of two places of
-/// the step:
-///
-/// - explicit solvers implement [`ViscositySolver::add_acceleration`], called with the other
-///   non-pressure forces before the time step is chosen;
-/// - implicit solvers implement [`ViscositySolver::correct_velocity`], called on the predicted
-///   velocities before the constant-density solve.
-pub trait ViscositySolver: Send {
-    /// Short name for statistics and logs.
-    fn name(&self) -> &'static str;
-
-    /// Adds the viscous acceleration to `fluid.acceleration`.
-    fn add_acceleration(
-        &mut self,
-        _fluid: &mut FluidParticles,
-        _ctx: &StepContext,
-    ) -> Result<ViscosityReport, SolverError> {
-        Ok(ViscosityReport::default())
-    }
-
-    /// Corrects the predicted velocities (implicit solvers).
-    fn correct_velocity(
-        &mut self,
-        _fluid: &mut FluidParticles,
-        _ctx: &StepContext,
-    ) -> Result<ViscosityReport, SolverError> {
-        Ok(ViscosityReport::default())
-    }
-
-    /// Largest stable time step for the current viscosities, if the solver limits it.
-    fn max_time_step(&self, fluid: &FluidParticles, particle_radius: Real) -> Option<Real>;
-
-    /// Reorders per-particle state the solver keeps between steps: new index `k` takes old
-    /// particle `perm[k]` (see `FluidParticles::permute`). Solvers without such state keep the
-    /// default, which does nothing.
-    fn reorder(&mut self, _perm: &[u32]) {}
-
-    /// The state the solver carries from one step into the next (an implicit solver's warm
-    /// start), for a checkpoint; the default saves nothing. What is recomputed in every call
-    /// before it is read (the explicit solver's largest diagonal) is not state.
-    fn save_state(&self) -> SavedState {
-        SavedState::new()
-    }
-
-    /// Restores what [`ViscositySolver::save_state`] returned, for `particles` fluid particles
-    /// in the order they had when it was saved. The default accepts only an empty state.
-    fn restore_state(&mut self, state: SavedState, _particles: usize) -> Result<(), StateError> {
-        state.finish()
-    }
-}
-
-/// How fluid particles rub against walls.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WallFriction {
-    /// No-slip: the velocity field is extended across container faces by the no-slip image
-    /// `2 v_wall - v` of each mirrored particle, which puts the wall velocity exactly at the
-    /// face; boundary particles of obstacles take part at their wall velocity.
-    NoSlip,
-    /// Free slip: container faces see the mirror image of the velocity (tangential components
-    /// kept), which exerts no shear stress; no viscous coupling to obstacles.
-    Slip,
-}
-
-/// How the pair viscosity `nu_ij` is formed from `nu_i` and `nu_j`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PairMean {
-    /// `(nu_i + nu_j) / 2`.
-    Arithmetic,
-    /// `2 nu_i nu_j / (nu_i + nu_j)`.
-    Harmonic,
-}
-
-impl PairMean {
-    #[inline(always)]
-    fn of(self, a: Real, b: Real) -> Real {
-        match self {
-            PairMean::Arithmetic => 0.5 * (a + b),
-            // Equal viscosities (a Newtonian fluid) give exactly that viscosity.
-            PairMean::Harmonic if a == b => a,
-            PairMean::Harmonic => {
-                let s = a + b;
-                if s > 0.0 { 2.0 * a * b / s } else { 0.0 }
-            }
-        }
-    }
-}
+use crate::{FluidParticles, ForceReport, NonPressureForce, SolverError, StepContext};
 
 /// Explicit viscosity with the Laplacian of Morris, Fox & Zhu (1997), per velocity component:
 ///
@@ -216,27 +121,32 @@ impl ExplicitViscosity {
     }
 }
 
-impl ViscositySolver for ExplicitViscosity {
+impl NonPressureForce for ExplicitViscosity {
     fn name(&self) -> &'static str {
         "explicit"
+    }
+
+    fn reads(&self) -> Vec<&str> {
+        vec!["position", "velocity", "mass", "density", "viscosity"]
     }
 
     fn add_acceleration(
         &mut self,
         fluid: &mut FluidParticles,
         ctx: &StepContext,
-    ) -> Result<ViscosityReport, SolverError> {
+    ) -> Result<ForceReport, SolverError> {
         let nu = &fluid.viscosity;
         if nu.iter().all(|&v| v == 0.0) {
             self.largest_diagonal = 0.0;
             self.largest_geometric_diagonal = 0.0;
-            return Ok(ViscosityReport::default());
+            return Ok(ForceReport::default());
         }
         let geometric = self.viscosity_ceiling.is_some();
         let nb = ctx.neighborhood;
         let h = 0.5 * nb.support_radius;
         let eta2 = self.eta_factor * h * h;
-        let no_slip = self.wall == WallFriction::NoSlip;
+        let wall = self.wall;
+        let no_slip = wall == WallFriction::NoSlip;
         let mean = self.mean;
         let per = nb.periodicity;
         let c = 2.0 * self.normalization;
@@ -299,11 +209,7 @@ impl ViscositySolver for ExplicitViscosity {
                             * (2.0 * m[s] / (rhoi + rho[s]))
                             * (-xig.dot(g))
                             / (r2 + eta2);
-                        let image = if no_slip {
-                            ghosts.no_slip_image(gh, v[s])
-                        } else {
-                            ghosts.mirror(gh, v[s])
-                        };
+                        let image = wall.image_velocity(ghosts, gh, v[s]);
                         sum += kig * (image - vi);
                         // The particle's own image moves against it: twice the coefficient.
                         let twice = if s == i { 2.0 } else { 1.0 };
@@ -343,7 +249,7 @@ impl ViscositySolver for ExplicitViscosity {
             });
         self.largest_diagonal = largest;
         self.largest_geometric_diagonal = largest_geometric;
-        Ok(ViscosityReport::default())
+        Ok(ForceReport::default())
     }
 
     fn max_time_step(&self, _fluid: &FluidParticles, _particle_radius: Real) -> Option<Real> {
@@ -354,129 +260,5 @@ impl ViscositySolver for ExplicitViscosity {
             None => self.largest_diagonal,
         };
         (diagonal > 0.0).then(|| self.cfl * 2.0 / (self.eigenvalue_ratio * diagonal))
-    }
-}
-
-/// Monaghan's (1992) artificial viscosity, the numerical dissipation of classical WCSPH codes
-/// (SPHysics, PySPH, DualSPHysics), for any pressure solver:
-/// `a_i += sum_j m_j alpha c h mu_ij / rho_ij grad W_ij` with
-/// `mu_ij = (v_ij . x_ij) / (|x_ij|^2 + eta^2)` for approaching pairs (`v_ij . x_ij < 0`) and
-/// zero otherwise, `rho_ij = (rho_i + rho_j) / 2`, `h` the smoothing length (half the support
-/// radius), `c` a speed of sound and `eta^2 = 0.01 h^2`. Mirror images of fluid particles across
-/// container faces take part with their mirrored velocity (the wall's kinematics: they damp
-/// the approach to a face); boundary particles of obstacles with the wall volume `V_b` in place
-/// of `m_j / rho_ij`, with no-slip walls only.
-///
-/// On approaching pairs it is the Laplacian viscosity of [`ExplicitViscosity`] with
-/// `nu = alpha c h / (2 (d + 2))` (d = 3); it leaves separating pairs alone, so it damps
-/// compression and wall impact rather than shear. It adds to a physical viscosity solver rather
-/// than replacing it.
-#[derive(Debug, Clone)]
-pub struct ArtificialViscosity {
-    /// Dimensionless coefficient `alpha` (0.01 to 0.1 customary).
-    pub alpha: Real,
-    /// Speed of sound `c` (m/s); for WCSPH the equation of state's.
-    pub speed_of_sound: Real,
-    /// Wall coupling.
-    pub wall: WallFriction,
-    /// Viscous CFL factor `c2` in `dt <= c2 r^2 / (8 nu)` with the equivalent `nu` above.
-    pub cfl: Real,
-    /// Support radius of the last call (0 before the first), for the time-step bound.
-    support: Real,
-}
-
-impl ArtificialViscosity {
-    /// `alpha` and `c` must be positive and finite; no-slip walls, `cfl = 0.4`.
-    pub fn new(alpha: Real, speed_of_sound: Real) -> Result<Self, SolverError> {
-        crate::error::require_positive("artificial viscosity alpha", alpha)?;
-        crate::error::require_positive("artificial viscosity speed of sound", speed_of_sound)?;
-        Ok(Self {
-            alpha,
-            speed_of_sound,
-            wall: WallFriction::NoSlip,
-            cfl: 0.4,
-            support: 0.0,
-        })
-    }
-
-    /// The Laplacian viscosity that acts like this term on approaching pairs, for support radius
-    /// `support` (m^2/s).
-    pub fn equivalent_viscosity(&self, support: Real) -> Real {
-        self.alpha * self.speed_of_sound * 0.5 * support / (2.0 * (3.0 + 2.0))
-    }
-}
-
-impl ViscositySolver for ArtificialViscosity {
-    fn name(&self) -> &'static str {
-        "artificial"
-    }
-
-    fn add_acceleration(
-        &mut self,
-        fluid: &mut FluidParticles,
-        ctx: &StepContext,
-    ) -> Result<ViscosityReport, SolverError> {
-        let nb = ctx.neighborhood;
-        self.support = nb.support_radius;
-        let h = 0.5 * nb.support_radius;
-        let eta2 = 0.01 * h * h;
-        let coefficient = self.alpha * self.speed_of_sound * h;
-        let no_slip = self.wall == WallFriction::NoSlip;
-        let ghosts = &nb.ghosts;
-        let (x, v, m, rho) = (
-            &fluid.position,
-            &fluid.velocity,
-            &fluid.mass,
-            &fluid.density,
-        );
-        let (vb, vol) = (&ctx.boundary.velocity, &ctx.boundary.volume);
-        fluid
-            .acceleration
-            .par_iter_mut()
-            .with_min_len(CHUNK)
-            .enumerate()
-            .for_each(|(i, a)| {
-                let (vi, rhoi) = (v[i], rho[i]);
-                let mut sum = Vector::ZERO;
-                ctx.fluid_pairs(i, x, |p| {
-                    let (j, xij) = (p.index, p.separation);
-                    let vx = (vi - v[j]).dot(xij);
-                    if vx < 0.0 {
-                        let mu = vx / (xij.length_squared() + eta2);
-                        sum += (2.0 * m[j] / (rhoi + rho[j]) * mu) * p.grad;
-                    }
-                });
-                ctx.ghost_pairs(i, x, |p, s| {
-                    let xig = p.separation;
-                    let vx = (vi - ghosts.mirror(p.index, v[s])).dot(xig);
-                    if vx < 0.0 {
-                        let mu = vx / (xig.length_squared() + eta2);
-                        sum += (2.0 * m[s] / (rhoi + rho[s]) * mu) * p.grad;
-                    }
-                });
-                if no_slip {
-                    ctx.boundary_pairs(i, x, |p| {
-                        let xib = p.separation;
-                        let vx = (vi - vb[p.index]).dot(xib);
-                        if vx < 0.0 {
-                            let mu = vx / (xib.length_squared() + eta2);
-                            sum += (vol[p.index] * mu) * p.grad;
-                        }
-                    });
-                }
-                *a += coefficient * sum;
-            });
-        Ok(ViscosityReport::default())
-    }
-
-    fn max_time_step(&self, _fluid: &FluidParticles, particle_radius: Real) -> Option<Real> {
-        // Before the first call the support is not known yet: assume the customary 4 r.
-        let support = if self.support > 0.0 {
-            self.support
-        } else {
-            4.0 * particle_radius
-        };
-        let nu = self.equivalent_viscosity(support);
-        Some(self.cfl * particle_radius * particle_radius / (8.0 * nu))
     }
 }

@@ -1,0 +1,14 @@
+//! Viscosity methods, each a [`crate::NonPressureForce`]: the explicit, lattice-normalised
+//! Laplacian of Morris ([`ExplicitViscosity`]) and Monaghan's artificial viscosity
+//! ([`ArtificialViscosity`]), with the wall coupling and pair mean they share.
+//!
+//! They read the per-particle kinematic viscosity `fluid.viscosity` (filled by the material,
+//! later by rheology and temperature models).
+
+mod artificial;
+mod coupling;
+mod explicit;
+
+pub use artificial::ArtificialViscosity;
+pub use coupling::{PairMean, WallFriction};
+pub use explicit::ExplicitViscosity;
