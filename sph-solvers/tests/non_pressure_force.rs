@@ -140,11 +140,11 @@ fn a_custom_force_adds_to_gravity_and_viscosity() {
     let mut forces = vec![viscosity(), Box::new(Drag { rate, cfl: 0.5 }) as Box<_>];
     apply_non_pressure_forces(&mut forces, &mut fluid, &ctx).expect("viscosity and drag");
     let mut changed = 0;
-    for i in 0..fluid.len() {
+    for (i, (&a, &before)) in fluid.acceleration.iter().zip(&viscous).enumerate() {
         let drag = -rate * fluid.velocity[i];
         // Added after the viscosity, in the list's order: bit for bit its sum.
-        assert_eq!(fluid.acceleration[i], viscous[i] + drag, "particle {i}");
-        if fluid.acceleration[i] != viscous[i] {
+        assert_eq!(a, before + drag, "particle {i}");
+        if a != before {
             changed += 1;
         }
     }

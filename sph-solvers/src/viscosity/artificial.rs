@@ -17,8 +17,9 @@ use crate::{FluidParticles, ForceReport, NonPressureForce, SolverError, StepCont
 /// the approach to a face); boundary particles of obstacles with the wall volume `V_b` in place
 /// of `m_j / rho_ij`, with no-slip walls only.
 ///
-/// On approaching pairs it is the Laplacian viscosity of [`ExplicitViscosity`] with
-/// `nu = alpha c h / (2 (d + 2))` (d = 3); it leaves separating pairs alone, so it damps
+/// On approaching pairs it is the Laplacian viscosity of
+/// [`ExplicitViscosity`](super::ExplicitViscosity) with `nu = alpha c h / (2 (d + 2))`
+/// (d = 3); it leaves separating pairs alone, so it damps
 /// compression and wall impact rather than shear. It adds to a physical viscosity solver rather
 /// than replacing it.
 #[derive(Debug, Clone)]
