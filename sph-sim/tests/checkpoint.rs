@@ -341,3 +341,44 @@ fn a_checkpoint_of_another_scene_is_refused_naming_the_field() {
     let sim = Simulation::from_checkpoint(&longer, checkpoint).expect("same scene");
     assert_eq!(sim.steps(), 3);
 }
+
+/// A force of user code without state or effect, known by its name.
+struct Drift;
+
+impl sph_sim::NonPressureForce for Drift {
+    fn name(&self) -> &'static str {
+        "drift"
+    }
+
+    fn reads(&self) -> Vec<&str> {
+        Vec::new()
+    }
+}
+
+#[test]
+fn a_checkpoint_restores_only_into_the_same_list_of_forces() {
+    let (scene, bytes) = checkpoint_bytes();
+    let checkpoint = Checkpoint::from_bytes(&bytes, "run/checkpoint.bin").expect("readable");
+
+    let mut with_drift = Simulation::new(&scene).expect("valid");
+    with_drift.add_force(Drift);
+    let e = with_drift
+        .restore(checkpoint.clone())
+        .expect_err("the checkpoint has no drift");
+    assert!(
+        e.to_string().contains(
+            "the non-pressure forces: [explicit] in the checkpoint, [explicit, drift] here"
+        ),
+        "{e}"
+    );
+
+    // A checkpoint with the force restores where it is added again.
+    let mut sim = Simulation::new(&scene).expect("valid");
+    sim.add_force(Drift);
+    steps(&mut sim, 2);
+    let saved = sim.checkpoint();
+    let mut resumed = Simulation::new(&scene).expect("valid");
+    resumed.add_force(Drift);
+    resumed.restore(saved).expect("the same forces");
+    assert_eq!(resumed.steps(), 2);
+}

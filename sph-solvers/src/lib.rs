@@ -1,5 +1,6 @@
-//! SPH solvers: pressure (WCSPH, DFSPH), non-pressure forces (explicit and artificial viscosity), the velocity gradient and shear
-//! rate, density summation and time-step control, over structure-of-arrays fluid storage.
+//! SPH solvers: pressure (WCSPH, DFSPH), non-pressure forces (explicit and artificial
+//! viscosity), the velocity gradient and shear rate, density summation and time-step control,
+//! over structure-of-arrays fluid storage.
 //!
 //! Solvers are trait objects ([`PressureSolver`], [`NonPressureForce`]) chosen once per scene;
 //! inside them every neighbour loop reads kernel values precomputed per pair in the
