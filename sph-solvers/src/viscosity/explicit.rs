@@ -21,7 +21,8 @@ use crate::{FluidParticles, ForceReport, NonPressureForce, SolverError, StepCont
 /// lattice. It has one component per axis: each pair coefficient is multiplied by
 /// `(C_x x_ij^2 + C_y y_ij^2 + C_z z_ij^2) / |x_ij|^2`, which is `C` itself when the components
 /// are equal (a cubic lattice) and corrects the anisotropy of a block whose spacing was
-/// stretched per axis to fill its box (`sph_kernels::LatticeSums::laplacian_normalization_axes`); without it the operator is 1.27% too strong with the cubic spline at `h = 2 dx`
+/// stretched per axis to fill its box (`sph_kernels::LatticeSums::laplacian_normalization_axes`);
+/// without it the operator is 1.27% too strong with the cubic spline at `h = 2 dx`
 /// (see `sph_kernels::LatticeSums`), which would fail a 1% Poiseuille profile at any
 /// resolution. The pair terms are symmetric, so linear momentum is conserved exactly; the pair
 /// force is along `v_ij`, not `x_ij`, so angular momentum is conserved only as far as the
