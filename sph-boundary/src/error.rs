@@ -7,6 +7,7 @@ use thiserror::Error;
 
 /// What can go wrong when sampling boundaries or reading a mesh.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum BoundaryError {
     /// A length (spacing, radius, height, extent) that is not a positive finite number.
     #[error("{what} must be a positive finite number, got {value}")]
@@ -103,6 +104,7 @@ pub enum BoundaryError {
 
 /// What is wrong with one line of an OBJ file.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ObjProblem {
     /// A token that should be a number is not one.
     #[error("cannot parse `{token}` as a number")]

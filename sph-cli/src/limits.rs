@@ -44,10 +44,10 @@ pub fn check(
 ) -> Result<SceneSize> {
     let size = SceneSize::estimate(scene, origin)?;
     if size.memory_bytes as f64 > limit.max_memory * GIB {
-        return Err(anyhow!(SceneError {
-            origin: origin.to_string(),
-            path: "particle_radius".into(),
-            reason: format!(
+        return Err(anyhow!(SceneError::new(
+            origin,
+            "particle_radius",
+            format!(
                 "at r = {} m the scene has {} fluid and {} boundary particles, an estimated {} \
                  of memory, more than the limit of {} GiB (raise it with --max-memory GIB, or \
                  take a larger particle_radius)",
@@ -57,7 +57,7 @@ pub fn check(
                 bytes(size.memory_bytes),
                 limit.max_memory
             ),
-        }));
+        )));
     }
     sizing::check_frame_rate(scene, origin).map_err(|e| {
         if fps_from_command_line {

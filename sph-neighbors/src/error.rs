@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// What can go wrong when building or querying a neighbour grid.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum NeighborError {
     /// A position has a NaN or infinite coordinate.
     #[error("particle {index} has a non-finite position ({x}, {y}, {z})")]

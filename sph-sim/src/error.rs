@@ -4,15 +4,71 @@ use thiserror::Error;
 
 /// A scene that cannot be simulated: names where it came from, the JSON path of the offending
 /// value and the reason.
-#[derive(Debug, Clone, PartialEq, Error)]
+///
+/// Where a lower crate refused the value (a solver parameter, a rheology, a boundary sampler,
+/// the neighbour search), its typed error is kept as [`SceneError::source`] and
+/// [`std::error::Error::source`]: the message of the scene error says what the scene asked for,
+/// the source says why the lower crate refused it.
+#[derive(Debug, Error)]
 #[error("{origin}: {path}: {reason}")]
 pub struct SceneError {
     /// The scene file, or `built-in scene <name>`, or `scene <name>` for builder scenes.
     pub origin: String,
     /// JSON path of the offending value, e.g. `fluids[0].shape.max`.
     pub path: String,
-    /// What is wrong with it.
+    /// What is wrong with it, at the level of the scene.
     pub reason: String,
+    /// The error of the lower crate that refused the value, where there is one (boxed, so
+    /// that a `Result` of a scene error stays small).
+    #[source]
+    pub source: Option<Box<SceneCause>>,
+}
+
+impl SceneError {
+    /// An error of the scene itself, without a cause below it.
+    pub fn new(
+        origin: impl Into<String>,
+        path: impl Into<String>,
+        reason: impl Into<String>,
+    ) -> Self {
+        Self {
+            origin: origin.into(),
+            path: path.into(),
+            reason: reason.into(),
+            source: None,
+        }
+    }
+
+    /// The same error, caused by `source`.
+    pub fn caused_by(mut self, source: impl Into<SceneCause>) -> Self {
+        self.source = Some(Box::new(source.into()));
+        self
+    }
+}
+
+/// The error of a lower crate that refused a value of a scene, the source of a [`SceneError`].
+/// Its message is the lower crate's.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SceneCause {
+    /// The kernel cannot be built at the scene's support radius.
+    #[error(transparent)]
+    Kernel(#[from] sph_kernels::KernelError),
+    /// The neighbour search refused the periodic domain or the particles.
+    #[error(transparent)]
+    Neighbors(#[from] sph_neighbors::NeighborError),
+    /// A container or an obstacle cannot be built or sampled, or a mesh cannot be read.
+    #[error(transparent)]
+    Boundary(#[from] sph_boundary::BoundaryError),
+    /// A solver refused a parameter.
+    #[error(transparent)]
+    Solver(#[from] sph_solvers::SolverError),
+    /// A material's rheology is invalid.
+    #[error(transparent)]
+    Rheology(#[from] sph_rheology::RheologyError),
+    /// The scene file cannot be read.
+    #[error(transparent)]
+    Io(#[from] sph_io::IoError),
 }
 
 /// A simulation that went unstable: names the step, the simulated time and a particle id.
@@ -121,6 +177,7 @@ pub type BoxedError = Box<dyn std::error::Error + Send + Sync + 'static>;
 /// [`std::error::Error::source`], so that a caller who prints the chain (as the `sph` command
 /// does) prints every cause once.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum SimError {
     /// The scene is invalid.
     #[error(transparent)]

@@ -62,7 +62,9 @@ mod world;
 
 pub use builder::SceneBuilder;
 pub use checkpoint::{Checkpoint, CheckpointError};
-pub use error::{BoxedError, InstabilityError, PipelineError, SceneError, SimError, UnknownStage};
+pub use error::{
+    BoxedError, InstabilityError, PipelineError, SceneCause, SceneError, SimError, UnknownStage,
+};
 pub use recording::{FrameFormat, Recorder};
 pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};

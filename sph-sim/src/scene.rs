@@ -586,7 +586,7 @@ impl Scene {
     /// errors. [`crate::Simulation::new`] runs them too, then the checks that need the
     /// particles (a block overlapping a wall, a block outside the domain).
     pub fn validate(&self, origin: &str) -> Result<(), SceneError> {
-        crate::setup::validate(self, origin)
+        crate::setup::validate(self, origin).map(|_| ())
     }
 
     /// The scene as pretty JSON (the fully resolved scene, runnable again as is).
@@ -687,28 +687,22 @@ fn json_error(origin: &str, e: sph_io::IoError) -> SceneError {
             line,
             column,
             ..
-        } => SceneError {
-            origin: if line > 0 {
+        } => SceneError::new(
+            if line > 0 {
                 format!("{origin}:{line}:{column}")
             } else {
                 origin.to_string()
             },
-            path: if json_path.is_empty() {
-                ".".into()
+            if json_path.is_empty() {
+                ".".to_string()
             } else {
                 json_path
             },
             reason,
-        },
-        sph_io::IoError::Io { action, error, .. } => SceneError {
-            origin: origin.to_string(),
-            path: ".".into(),
-            reason: format!("cannot {action}: {error}"),
-        },
-        other => SceneError {
-            origin: origin.to_string(),
-            path: ".".into(),
-            reason: other.to_string(),
-        },
+        ),
+        sph_io::IoError::Io { action, error, .. } => {
+            SceneError::new(origin, ".", format!("cannot {action}: {error}"))
+        }
+        other => SceneError::new(origin, ".", "cannot read the scene").caused_by(other),
     }
 }

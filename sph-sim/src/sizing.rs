@@ -106,10 +106,10 @@ pub fn check_frame_rate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
     if scene.fps * dt <= 1.0 + 1e-9 {
         return Ok(());
     }
-    Err(SceneError {
-        origin: origin.to_string(),
-        path: "fps".into(),
-        reason: format!(
+    Err(SceneError::new(
+        origin,
+        "fps",
+        format!(
             "{} frames per second puts frames {:.3e} s apart, closer than the longest time step \
              ({field} = {dt} s), so every step would write a frame; at most {} frames per \
              second are possible (or lower {field})",
@@ -117,7 +117,7 @@ pub fn check_frame_rate(scene: &Scene, origin: &str) -> Result<(), SceneError> {
             1.0 / scene.fps,
             1.0 / dt
         ),
-    })
+    ))
 }
 
 /// Particles of fluid block `i` of a validated scene: exact for boxes (whole layers per
@@ -176,23 +176,22 @@ fn boundary_particles(
             layers,
             ..
         } => {
-            let err = |reason: String| SceneError {
-                origin: origin.to_string(),
-                path: format!("boundaries[{i}]"),
-                reason,
-            };
-            let mesh = TriangleMesh::read_obj(path).map_err(|e| err(e.to_string()))?;
+            let mesh = TriangleMesh::read_obj(path).map_err(|e| {
+                SceneError::new(origin, format!("boundaries[{i}]"), "cannot read the mesh")
+                    .caused_by(e)
+            })?;
             let extent =
                 Aabb::from_points(&mesh.vertices).map_or(0.0, |b| b.size().max_element() * scale);
             if extent.is_nan() || extent > MAX_EXTENT_SPACINGS * dx {
-                return Err(SceneError {
-                    path: format!("boundaries[{i}].scale"),
-                    ..err(format!(
+                return Err(SceneError::new(
+                    origin,
+                    format!("boundaries[{i}].scale"),
+                    format!(
                         "the scaled mesh spans {extent} m, {:.3e} particle spacings, more \
                          than the {MAX_EXTENT_SPACINGS:.0e} spacings a scene may span",
                         extent / dx
-                    ))
-                });
+                    ),
+                ));
             }
             *layers as Real * mesh.area() * scale * scale / (dx * dx)
         }

@@ -11,6 +11,7 @@ use thiserror::Error;
 
 /// A saved state that does not fit the solver or stage restoring it.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum StateError {
     /// An entry the restoring side needs is absent.
     #[error("entry `{0}` is missing")]

@@ -37,6 +37,7 @@ use encoding::{Decoder, Encoder, REAL_BYTES, checksum};
 /// A checkpoint that cannot be read or does not fit: names the file (or the origin of the
 /// bytes) and the reason.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum CheckpointError {
     /// The file does not start with [`Checkpoint::MAGIC`].
     #[error("{origin}: not a checkpoint file (it does not start with the checkpoint magic)")]

@@ -1,0 +1,265 @@
+//! The scene's solvers: pressure, viscosity and time stepping, their parameters converted from
+//! the scene and checked by the solvers' own constructors, whose errors are kept as sources.
+
+use sph_kernels::math::{Real, Vector};
+use sph_kernels::{Kernel, KernelVisitor, LatticeSums};
+use sph_solvers::{
+    ArtificialViscosity, Dfsph, DfsphParams, ExplicitViscosity, PairMean, PressureSolver,
+    SolverError, TimeStepping, ViscositySolver, WallFriction, Wcsph, WcsphParams,
+};
+
+use super::fluid::Lattice;
+use super::validate::Check;
+use crate::SceneError;
+use crate::scene::{PressureConfig, Scene, TimeStepConfig, ViscosityMean, WallCondition};
+
+/// The pressure solver's parameters from the scene, checked; what depends on the lattice sums
+/// and on whether the fluid is enclosed is filled in by [`pressure_solver`].
+pub(crate) enum PressureParams {
+    /// DFSPH, with the scene's relaxation and minimum density iterations where it gives them.
+    Dfsph {
+        params: DfsphParams,
+        relaxation: Option<Real>,
+        min_density_iterations: Option<usize>,
+    },
+    /// WCSPH.
+    Wcsph(WcsphParams),
+}
+
+/// The scene fields of `pressure` that the solvers check under the same name.
+const PRESSURE_FIELDS: [&str; 7] = [
+    "density_tolerance",
+    "divergence_tolerance",
+    "max_density_iterations",
+    "max_divergence_iterations",
+    "relaxation",
+    "speed_of_sound",
+    "exponent",
+];
+
+/// A solver's refusal of a pressure parameter, at the scene field of the same name.
+fn pressure_error(c: &Check, solver: &str, e: SolverError) -> SceneError {
+    let path = match &e {
+        SolverError::InvalidParameter { name, .. } if PRESSURE_FIELDS.contains(name) => {
+            format!("pressure.{name}")
+        }
+        _ => "pressure".to_string(),
+    };
+    c.caused(path, format!("the {solver} solver refuses this value"), e)
+}
+
+/// The parameters of `config`, checked by the solver's constructor (with the lattice's values
+/// not yet known left at their defaults, and the first density iteration forced).
+pub(super) fn pressure_params(
+    c: &Check,
+    config: &PressureConfig,
+) -> Result<PressureParams, SceneError> {
+    match *config {
+        PressureConfig::Dfsph {
+            density_tolerance,
+            divergence_tolerance,
+            min_density_iterations,
+            max_density_iterations,
+            min_divergence_iterations,
+            max_divergence_iterations,
+            divergence_solve,
+            warm_start,
+            relaxation,
+        } => {
+            let defaults = DfsphParams::default();
+            let params = DfsphParams {
+                relaxation: relaxation.unwrap_or(defaults.relaxation),
+                density_tolerance,
+                divergence_tolerance,
+                min_density_iterations: min_density_iterations.unwrap_or(1),
+                max_density_iterations,
+                min_divergence_iterations,
+                max_divergence_iterations,
+                divergence_solve,
+                warm_start,
+                ..defaults
+            };
+            Dfsph::new(params).map_err(|e| pressure_error(c, "DFSPH", e))?;
+            Ok(PressureParams::Dfsph {
+                params,
+                relaxation,
+                min_density_iterations,
+            })
+        }
+        PressureConfig::Wcsph {
+            speed_of_sound,
+            exponent,
+        } => {
+            let params = WcsphParams {
+                speed_of_sound,
+                exponent,
+                ..WcsphParams::default()
+            };
+            Wcsph::new(params).map_err(|e| pressure_error(c, "WCSPH", e))?;
+            Ok(PressureParams::Wcsph(params))
+        }
+    }
+}
+
+/// The pressure solver: `params` completed with the lattice sums of the scene's kernel and
+/// whether the fluid is `enclosed` (tension allowed, no minimum density iteration).
+pub(super) fn pressure_solver(
+    c: &Check,
+    params: PressureParams,
+    sums: &LatticeSums,
+    enclosed: bool,
+) -> Result<Box<dyn PressureSolver>, SceneError> {
+    Ok(match params {
+        PressureParams::Dfsph {
+            params,
+            relaxation,
+            min_density_iterations,
+        } => Box::new(
+            Dfsph::new(DfsphParams {
+                relaxation: relaxation.unwrap_or(1.4 / sums.pressure_eigenvalue),
+                pressure_scale: sums.gradient_normalization,
+                enclosed,
+                min_density_iterations: min_density_iterations.unwrap_or(if enclosed {
+                    0
+                } else {
+                    1
+                }),
+                ..params
+            })
+            .map_err(|e| pressure_error(c, "DFSPH", e))?,
+        ),
+        PressureParams::Wcsph(params) => Box::new(
+            Wcsph::new(WcsphParams {
+                gradient_normalization: sums.gradient_normalization,
+                clamp: !enclosed,
+                ..params
+            })
+            .map_err(|e| pressure_error(c, "WCSPH", e))?,
+        ),
+    })
+}
+
+/// The artificial viscosity the scene asks for, checked by its constructor.
+pub(super) fn artificial_viscosity(
+    c: &Check,
+    scene: &Scene,
+) -> Result<Option<ArtificialViscosity>, SceneError> {
+    let Some(av) = &scene.viscosity.artificial else {
+        return Ok(None);
+    };
+    let speed = scene.artificial_speed_of_sound();
+    ArtificialViscosity::new(av.alpha, speed)
+        .map(Some)
+        .map_err(|e| {
+            let path = match &e {
+                SolverError::InvalidParameter { name, .. } if name.ends_with("alpha") => {
+                    "viscosity.artificial.alpha"
+                }
+                _ if av.speed_of_sound.is_some() => "viscosity.artificial.speed_of_sound",
+                _ => "viscosity.artificial",
+            };
+            c.caused(path, "the artificial viscosity refuses this value", e)
+        })
+}
+
+/// The time stepping of `config`, checked by [`TimeStepping::validate`].
+pub(super) fn time_stepping(
+    c: &Check,
+    config: &TimeStepConfig,
+) -> Result<TimeStepping, SceneError> {
+    let stepping = match *config {
+        TimeStepConfig::Adaptive { cfl, min, max } => TimeStepping::Adaptive { cfl, min, max },
+        TimeStepConfig::Fixed { dt } => TimeStepping::Fixed { dt },
+    };
+    stepping.validate().map_err(|e| {
+        let path = match &e {
+            SolverError::InvalidParameter { name, .. } => format!("time_step.{name}"),
+            _ => "time_step".to_string(),
+        };
+        c.caused(path, "the time stepping refuses this value", e)
+    })?;
+    Ok(stepping)
+}
+
+/// The viscosity solvers in the order they act: the materials' Laplacian viscosity (only when
+/// a material is viscous), normalised on the `lattice` of the largest block, then the
+/// `artificial` viscosity (only when the scene asks for it).
+pub(super) fn viscosity_solvers(
+    scene: &Scene,
+    c: &Check,
+    lattice: &Lattice,
+    initial_viscosity: &[Real],
+    viscosity_ceiling: Option<Real>,
+    artificial: Option<ArtificialViscosity>,
+) -> Result<Vec<Box<dyn ViscositySolver>>, SceneError> {
+    let wall = match scene.viscosity.wall {
+        WallCondition::NoSlip => WallFriction::NoSlip,
+        WallCondition::Slip => WallFriction::Slip,
+    };
+    let mut viscosity: Vec<Box<dyn ViscositySolver>> = Vec::new();
+    if initial_viscosity.iter().any(|&nu| nu > 0.0) {
+        let mut s = scene
+            .kernel
+            .visit(
+                scene.support_radius(),
+                Normalised {
+                    wall,
+                    spacing: lattice.spacing,
+                    basis: lattice.basis,
+                },
+            )
+            .map_err(|e| c.kernel(e))?;
+        s.mean = match scene.viscosity.mean {
+            ViscosityMean::Arithmetic => PairMean::Arithmetic,
+            ViscosityMean::Harmonic => PairMean::Harmonic,
+        };
+        s.cfl = scene.viscosity.cfl;
+        s.viscosity_ceiling = viscosity_ceiling;
+        viscosity.push(Box::new(s));
+    }
+    if let Some(mut s) = artificial {
+        s.wall = wall;
+        s.cfl = scene.viscosity.cfl;
+        viscosity.push(Box::new(s));
+    }
+    Ok(viscosity)
+}
+
+/// The Morris viscosity normalised on a lattice of cells with a basis.
+struct Normalised {
+    wall: WallFriction,
+    spacing: Vector,
+    basis: &'static [Vector],
+}
+
+impl KernelVisitor for Normalised {
+    type Output = ExplicitViscosity;
+    fn visit<K: Kernel>(self, kernel: K) -> ExplicitViscosity {
+        ExplicitViscosity::for_lattice(self.wall, &kernel, self.spacing, self.basis)
+    }
+}
+
+/// The lattice sums of the scene's kernel at spacing `dx` (see `sph_kernels::LatticeSums`).
+pub(super) struct Sums {
+    pub dx: Real,
+}
+
+impl KernelVisitor for Sums {
+    type Output = LatticeSums;
+    fn visit<K: Kernel>(self, kernel: K) -> LatticeSums {
+        LatticeSums::new(&kernel, self.dx, 0.01)
+    }
+}
+
+/// The first step: the fixed step, or the CFL step of the free-fall speed over the fluid's
+/// height (the velocity field is still at rest, so the CFL condition alone would allow the
+/// largest step).
+pub(crate) fn first_time_step(scene: &Scene) -> Real {
+    match scene.time_step {
+        TimeStepConfig::Fixed { dt } => dt,
+        TimeStepConfig::Adaptive { cfl, min, max } => {
+            let speed = scene.default_speed_of_sound() / 10.0;
+            (cfl * scene.particle_radius / speed).clamp(min, max)
+        }
+    }
+}
