@@ -37,6 +37,7 @@ pub fn run(args: &CheckArgs) -> Result<()> {
     );
     print_materials(&scene)?;
     println!("  pipeline     {}", sim.stage_names().join(" > "));
+    print_access(&sim);
     let steps = match scene.time_step {
         TimeStepConfig::Fixed { dt } => format!("fixed, {dt:.3e} s"),
         TimeStepConfig::Adaptive { cfl, min, max } => format!(
@@ -115,4 +116,18 @@ fn print_materials(scene: &Scene) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// One line per stage: what it reads and writes (`sph_sim::Stage::access`).
+fn print_access(sim: &Simulation) {
+    let access = sim.pipeline().access();
+    let width = access.iter().map(|(name, _)| name.len()).max().unwrap_or(0);
+    for (i, (name, access)) in access.iter().enumerate() {
+        let label = if i == 0 { "stages" } else { "" };
+        let what = match access {
+            Some(access) => access.to_string(),
+            None => "(undeclared)".to_string(),
+        };
+        println!("  {label:<12} {name:<width$}  {what}");
+    }
 }

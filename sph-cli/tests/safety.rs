@@ -242,6 +242,10 @@ fn check_shows_a_builtin_scene_without_running_it() {
             "MiB estimated",
             "water: 1000 kg/m^3, Newtonian",
             "neighbors > kernel > density",
+            // What each stage reads and writes, one line per stage.
+            "stages       neighbors ",
+            "reads position; writes neighbor_lists",
+            "reads mass, rest_density, neighbor_lists, kernel_cache; writes density",
             "time step    adaptive",
             "61 frames at 30 frames/s",
         ],
@@ -250,7 +254,21 @@ fn check_shows_a_builtin_scene_without_running_it() {
     // A shear-dependent material shows its model, and the pipeline its rheology stages.
     let out = sph(&dir, &["check", "falling-blocks"]);
     assert_success(&out);
-    assert_mentions(&stdout(&out), &["rheology cross", "strain-rate > rheology"]);
+    let text = stdout(&out);
+    assert_mentions(
+        &text,
+        &[
+            "rheology cross",
+            "strain-rate > rheology",
+            "writes shear_rate",
+            "reads shear_rate; writes viscosity",
+        ],
+    );
+    let stage_lines = text.lines().skip_while(|l| !l.starts_with("  stages"));
+    let listed = stage_lines
+        .take_while(|l| !l.starts_with("  time step"))
+        .count();
+    assert_eq!(listed, 13, "one line per stage of falling-blocks:\n{text}");
 }
 
 #[test]

@@ -1,8 +1,8 @@
 //! A pressure solver of your own: a linear equation of state, `p = c^2 (rho - rho0)` (clamped
 //! at zero), and the symmetric SPH pressure force.
 //!
-//! The scene asks for WCSPH, so that the pipeline's pressure slots are the `equation-of-state`
-//! and `pressure` stages, and the solver is then swapped for this one. Mirror images across the
+//! The scene asks for WCSPH, and the solver is then swapped for this one: the pipeline's
+//! pressure slots, the `divergence` and `pressure` stages, call whichever solver the world has. Mirror images across the
 //! container faces carry the pressure of their source particle. A NaN pressure is reported as
 //! the solver's own error, which reaches the caller as the cause of a `SimError::Solver`.
 //!

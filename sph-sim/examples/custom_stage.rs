@@ -1,13 +1,17 @@
 //! A stage of your own: a uniform push that drives the fluid of a periodic box.
 //!
 //! The push is inserted after the built-in `forces` stage, which overwrites the accelerations
-//! with gravity and the viscosity, and adds to them (see the contract on `sph_sim::Stage`). In a
-//! box that is periodic along every axis the pressure forces cancel in pairs, so the mean
-//! velocity grows exactly as `a t`.
+//! with gravity and the viscosity, and adds to them (see the contract on `sph_sim::Stage`). It
+//! declares that it reads and writes the accelerations, so that the pipeline refuses it before
+//! `forces`, where nothing has written them yet. In a box that is periodic along every axis the
+//! pressure forces cancel in pairs, so the mean velocity grows exactly as `a t`.
 //!
 //! `cargo run --release -p sph-sim --example custom_stage`
 
-use sph_sim::{Material, Real, Scene, SimError, Simulation, Stage, StepStats, Vector, World};
+use sph_sim::stages::NonPressureForces;
+use sph_sim::{
+    Access, Field, Material, Real, Scene, SimError, Simulation, Stage, StepStats, Vector, World,
+};
 
 /// Adds `acceleration` (m/s^2) to every fluid particle.
 pub struct Push {
@@ -15,9 +19,18 @@ pub struct Push {
     pub acceleration: Vector,
 }
 
+impl Push {
+    /// Stage name.
+    pub const NAME: &'static str = "push";
+}
+
 impl Stage for Push {
     fn name(&self) -> &'static str {
-        "push"
+        Self::NAME
+    }
+
+    fn access(&self) -> Option<Access> {
+        Some(Access::new(&[Field::Acceleration], &[Field::Acceleration]))
     }
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
@@ -51,7 +64,8 @@ pub fn scene() -> Result<Scene, SimError> {
         .build()?)
 }
 
-/// Runs the scene with the push placed after `after` (`"forces"` is the right place).
+/// Runs the scene with the push placed after the stage `after` ([`NonPressureForces::NAME`] is
+/// the right place).
 pub fn run_with_push_after(after: &str) -> Result<Outcome, SimError> {
     let scene = scene()?;
     let acceleration = Vector::new(2.0, 0.0, 0.0);
@@ -70,7 +84,7 @@ pub fn run_with_push_after(after: &str) -> Result<Outcome, SimError> {
 
 /// The example: the push after the built-in forces.
 pub fn run() -> Result<Outcome, SimError> {
-    run_with_push_after("forces")
+    run_with_push_after(NonPressureForces::NAME)
 }
 
 fn main() -> Result<(), SimError> {

@@ -56,29 +56,30 @@ impl std::fmt::Display for UnknownStage {
 
 impl std::error::Error for UnknownStage {}
 
+/// An edit of the [`crate::Pipeline`] that was refused: it named a stage the pipeline does not
+/// have, or it would leave a stage reading a field that no earlier stage writes.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum PipelineEditError {
+    /// The edit named a stage the pipeline does not have.
+    #[error(transparent)]
+    UnknownStage(#[from] UnknownStage),
+    /// After the edit a stage would read a field that nothing provides.
+    #[error(transparent)]
+    Access(#[from] crate::stages::AccessError),
+}
+
 /// A rejected insertion or replacement of a stage: what went wrong, and the stage itself, handed
 /// back ([`PipelineError::into_stage`]). Converts into [`SimError::Pipeline`] (without the
 /// stage).
 pub struct PipelineError {
     /// What went wrong.
-    pub unknown: UnknownStage,
+    pub error: PipelineEditError,
     stage: Box<dyn crate::Stage>,
 }
 
 impl PipelineError {
-    pub(crate) fn new(
-        missing: &str,
-        present: Vec<&'static str>,
-        stage: Box<dyn crate::Stage>,
-    ) -> Self {
-        Self {
-            unknown: UnknownStage {
-                missing: missing.to_string(),
-                present,
-                rejected: Some(stage.name()),
-            },
-            stage,
-        }
+    pub(crate) fn new(error: PipelineEditError, stage: Box<dyn crate::Stage>) -> Self {
+        Self { error, stage }
     }
 
     /// The stage that was not added.
@@ -91,7 +92,7 @@ impl PipelineError {
 impl std::fmt::Debug for PipelineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PipelineError")
-            .field("unknown", &self.unknown)
+            .field("error", &self.error)
             .field("stage", &self.stage.name())
             .finish()
     }
@@ -99,7 +100,7 @@ impl std::fmt::Debug for PipelineError {
 
 impl std::fmt::Display for PipelineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.unknown.fmt(f)
+        self.error.fmt(f)
     }
 }
 
@@ -107,7 +108,13 @@ impl std::error::Error for PipelineError {}
 
 impl From<PipelineError> for SimError {
     fn from(error: PipelineError) -> Self {
-        SimError::Pipeline(error.unknown)
+        SimError::Pipeline(error.error)
+    }
+}
+
+impl From<UnknownStage> for SimError {
+    fn from(error: UnknownStage) -> Self {
+        SimError::Pipeline(error.into())
     }
 }
 
@@ -158,11 +165,16 @@ pub enum SimError {
     #[error(transparent)]
     Checkpoint(#[from] crate::CheckpointError),
     /// A stage of the pipeline failed with an error of its own (user stages use this through
-    /// [`SimError::stage`]).
-    #[error("stage `{stage}` failed")]
+    /// [`SimError::stage`]), or with an error that does not name the step (the pipeline wraps
+    /// those).
+    #[error("stage `{stage}` failed at step {step}, t = {time:.6} s")]
     Stage {
         /// Name of the stage ([`crate::Stage::name`]).
         stage: &'static str,
+        /// Step number (set by the pipeline when the stage's error leaves it).
+        step: u64,
+        /// Simulated time at the start of the step (s; set by the pipeline).
+        time: f64,
         /// The stage's error, with its own causes.
         #[source]
         source: BoxedError,
@@ -176,9 +188,9 @@ pub enum SimError {
         #[source]
         source: BoxedError,
     },
-    /// An edit of the pipeline named a stage it does not have.
+    /// An edit of the pipeline was refused.
     #[error(transparent)]
-    Pipeline(#[from] UnknownStage),
+    Pipeline(#[from] PipelineEditError),
     /// A user stage or callback failed with a message only.
     #[error("{0}")]
     Other(String),
@@ -186,10 +198,13 @@ pub enum SimError {
 
 impl SimError {
     /// The error `source` of the stage called `stage`, for `Stage::run` of user stages:
-    /// `Err(SimError::stage(self.name(), my_error))`.
+    /// `Err(SimError::stage(self.name(), my_error))`. The step and the time are filled in by
+    /// the pipeline when the error leaves the stage (0 until then).
     pub fn stage(stage: &'static str, source: impl Into<BoxedError>) -> Self {
         SimError::Stage {
             stage,
+            step: 0,
+            time: 0.0,
             source: source.into(),
         }
     }

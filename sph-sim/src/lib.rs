@@ -11,14 +11,22 @@
 //! at the root. The `examples/` folder of this crate has one of each.
 //!
 //! ```
-//! use sph_sim::{Material, Scene, SimError, Simulation, Stage, StepStats, World};
+//! use sph_sim::stages::NonPressureForces;
+//! use sph_sim::{Access, Field, Material, Scene, SimError, Simulation, Stage, StepStats, World};
 //!
 //! /// A user stage: a steady push along x, added after the built-in forces.
 //! struct Push;
 //!
+//! impl Push {
+//!     const NAME: &'static str = "push";
+//! }
+//!
 //! impl Stage for Push {
 //!     fn name(&self) -> &'static str {
-//!         "push"
+//!         Self::NAME
+//!     }
+//!     fn access(&self) -> Option<Access> {
+//!         Some(Access::new(&[Field::Acceleration], &[Field::Acceleration]))
 //!     }
 //!     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
 //!         world.fluid.acceleration.iter_mut().for_each(|a| a.x += 1.0);
@@ -35,8 +43,11 @@
 //!     .end_time(0.01)
 //!     .build()?;
 //! let mut sim = Simulation::new(&scene)?;
-//! sim.pipeline_mut().insert_after("forces", Box::new(Push))?;
+//! sim.pipeline_mut().insert_after(NonPressureForces::NAME, Box::new(Push))?;
 //! assert!(sim.pipeline_mut().insert_after("forcez", Box::new(Push)).is_err());
+//! // Before `forces` nothing has written the accelerations yet: refused, naming both.
+//! let err = sim.pipeline_mut().insert_before(NonPressureForces::NAME, Box::new(Push));
+//! assert!(err.unwrap_err().to_string().contains("`push` reads `acceleration`"));
 //! sim.step()?;
 //! assert!(sim.fluid().velocity.iter().all(|v| v.x > 0.0));
 //! # Ok(())
@@ -62,12 +73,15 @@ mod world;
 
 pub use builder::SceneBuilder;
 pub use checkpoint::{Checkpoint, CheckpointError};
-pub use error::{BoxedError, InstabilityError, PipelineError, SceneError, SimError, UnknownStage};
+pub use error::{
+    BoxedError, InstabilityError, PipelineEditError, PipelineError, SceneError, SimError,
+    UnknownStage,
+};
 pub use recording::{FrameFormat, Recorder};
 pub use scene::{Material, Scene};
 pub use simulation::{Observer, Simulation};
 pub use sizing::SceneSize;
-pub use stages::{Pipeline, Stage};
+pub use stages::{Access, Field, Pipeline, PipelineBuilder, Stage};
 pub use stats::{MaterialStats, RunSummary, StepStats};
 pub use world::{World, WorldParts};
 

@@ -8,11 +8,7 @@ use sph_rheology::ViscosityModel;
 use sph_solvers::{FluidParticles, Neighborhood};
 
 use crate::scene::Scene;
-use crate::stages::{
-    Advection, BoundaryCorrection, DensitySummation, KernelEvaluation, NeighborSearch,
-    NonPressureForces, Pipeline, PressureSolve, PressureStart, Rheology, StabilityCheck,
-    StrainRate, TimeStepSelection, VelocityPrediction,
-};
+use crate::stages::{Pipeline, PipelineBuilder};
 use crate::{Checkpoint, RunSummary, SimError, StepStats, World};
 
 /// Receives the steps and frames of a run (see [`Simulation::run`]).
@@ -80,13 +76,7 @@ impl Simulation {
             ..Neighborhood::default()
         };
         neighborhood.fluid = sph_neighbors::NeighborLists::new();
-        let has_boundary = !built.boundary.is_empty();
-        let has_walls = !built.walls.is_empty();
         let rheology = built.rheology;
-        let wall = match scene.viscosity.wall {
-            crate::scene::WallCondition::NoSlip => sph_solvers::WallFriction::NoSlip,
-            crate::scene::WallCondition::Slip => sph_solvers::WallFriction::Slip,
-        };
         let world = World {
             fluid: built.fluid,
             boundary: built.boundary,
@@ -108,32 +98,13 @@ impl Simulation {
             last_pressure_iterations: 0,
             next_stop: None,
         };
-        let mut pipeline = Pipeline::new();
-        pipeline.push(Box::new(NeighborSearch::new(scene.reorder_interval)));
-        pipeline.push(Box::new(KernelEvaluation::new(scene.kernel)));
-        pipeline.push(Box::new(DensitySummation));
-        pipeline.push(Box::new(PressureStart::new(world.pressure.name())));
-        // Shear-dependent viscosity only where a material has one (MODEL.md: after the
-        // divergence-free solve, before the forces).
         let tracked_materials = match rheology {
-            Some(models) => {
-                pipeline.push(Box::new(StrainRate::new(wall)));
-                pipeline.push(Box::new(Rheology::new(models)));
-                scene.materials.iter().map(|m| m.name.clone()).collect()
-            }
+            Some(_) => scene.materials.iter().map(|m| m.name.clone()).collect(),
             None => Vec::new(),
         };
-        pipeline.push(Box::new(NonPressureForces));
-        pipeline.push(Box::new(TimeStepSelection::default()));
-        pipeline.push(Box::new(VelocityPrediction));
-        pipeline.push(Box::new(PressureSolve));
-        pipeline.push(Box::new(Advection));
-        if has_walls || (has_boundary && scene.boundary_correction > 0.0) {
-            pipeline.push(Box::new(BoundaryCorrection {
-                fraction: scene.boundary_correction,
-            }));
-        }
-        pipeline.push(Box::new(StabilityCheck));
+        let pipeline = PipelineBuilder::new(scene, &world)
+            .rheology(rheology)
+            .build()?;
         Ok(Self {
             world,
             pipeline,
@@ -294,6 +265,11 @@ impl Simulation {
     /// Mutable world, for user code between steps.
     pub fn world_mut(&mut self) -> &mut World {
         &mut self.world
+    }
+
+    /// The pipeline: its stages and what each reads and writes ([`Pipeline::access`]).
+    pub fn pipeline(&self) -> &Pipeline {
+        &self.pipeline
     }
 
     /// The pipeline, to insert, replace or remove stages.

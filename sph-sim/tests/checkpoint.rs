@@ -217,7 +217,10 @@ fn file_checkpoint_resumes_frames_where_they_stopped() {
     let mut fresh = Simulation::resume(&scene, &path).expect("resumes");
     fresh
         .pipeline_mut()
-        .replace("time-step", Box::new(TimeStepSelection::default()))
+        .replace(
+            TimeStepSelection::NAME,
+            Box::new(TimeStepSelection::default()),
+        )
         .expect("has the stage");
     let mut restored = Simulation::resume(&scene, &path).expect("resumes");
     std::fs::remove_dir_all(&dir).unwrap();

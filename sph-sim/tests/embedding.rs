@@ -4,7 +4,12 @@
 
 use std::error::Error;
 
-use sph_sim::{SimError, Simulation, Stage, StepStats, UnknownStage, World};
+use sph_sim::stages::{
+    DensitySummation, NonPressureForces, Rheology, StrainRate, TimeStepSelection,
+};
+use sph_sim::{
+    Field, PipelineEditError, SimError, Simulation, Stage, StepStats, UnknownStage, World,
+};
 
 #[allow(dead_code)]
 #[path = "../examples/custom_stage.rs"]
@@ -55,13 +60,22 @@ fn custom_stage_after_forces_drives_the_fluid() {
 }
 
 #[test]
-fn a_stage_before_forces_has_no_effect() {
-    // The documented contract: `forces` overwrites the accelerations.
-    let out = custom_stage::run_with_push_after("density").expect("runs");
+fn a_stage_before_forces_is_refused() {
+    // The documented contract: `forces` overwrites the accelerations, so before it nothing has
+    // written them for the push to add to; the push says so, and the pipeline refuses it.
+    let err = custom_stage::run_with_push_after(DensitySummation::NAME)
+        .err()
+        .expect("refused");
+    let SimError::Pipeline(PipelineEditError::Access(access)) = &err else {
+        panic!("unexpected error {err:?}");
+    };
+    assert_eq!(
+        (access.stage, access.field),
+        (custom_stage::Push::NAME, Field::Acceleration)
+    );
     assert!(
-        out.mean_velocity.length() < 1e-12,
-        "mean velocity {}",
-        out.mean_velocity
+        err.to_string().contains("`push` reads `acceleration`"),
+        "{err}"
     );
 }
 
@@ -69,7 +83,7 @@ fn a_stage_before_forces_has_no_effect() {
 fn custom_viscosity_model_sets_the_viscosity() {
     use sph_sim::ViscosityModel;
     let out = custom_viscosity::run().expect("example runs");
-    assert!(out.stages.contains(&"strain-rate") && out.stages.contains(&"rheology"));
+    assert!(out.stages.contains(&StrainRate::NAME) && out.stages.contains(&Rheology::NAME));
     let b = out.model.bounds();
     // At rest the model gives its zero-shear viscosity; the collapse shears and thins it.
     assert!(
@@ -154,9 +168,13 @@ struct ProbeError {
     source: std::num::ParseFloatError,
 }
 
+impl Probe {
+    const NAME: &'static str = "probe";
+}
+
 impl Stage for Probe {
     fn name(&self) -> &'static str {
-        "probe"
+        Self::NAME
     }
 
     fn run(&mut self, _world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
@@ -176,18 +194,26 @@ fn small_simulation() -> Simulation {
 fn a_user_stage_error_arrives_with_its_chain() {
     let mut sim = small_simulation();
     sim.pipeline_mut()
-        .insert_after("forces", Box::new(Probe { text: "1.5" }))
+        .insert_after(NonPressureForces::NAME, Box::new(Probe { text: "1.5" }))
         .expect("forces is a stage");
     sim.step().expect("a number parses");
     sim.pipeline_mut()
-        .replace("probe", Box::new(Probe { text: "warm" }))
+        .replace(Probe::NAME, Box::new(Probe { text: "warm" }))
         .expect("probe is a stage");
     let err = sim.step().map(|_| ()).expect_err("`warm` does not parse");
     assert_eq!(sim.steps(), 1, "the failed step does not count");
-    let SimError::Stage { stage, source } = &err else {
+    let SimError::Stage {
+        stage,
+        step,
+        time,
+        source,
+    } = &err
+    else {
         panic!("unexpected error {err:?}");
     };
-    assert_eq!(*stage, "probe");
+    // The pipeline adds the step and the time, once.
+    assert_eq!((*stage, *step), (Probe::NAME, 2));
+    assert_eq!(*time, sim.time() as f64);
     let probe = source
         .downcast_ref::<ProbeError>()
         .expect("the stage's own error");
@@ -196,7 +222,7 @@ fn a_user_stage_error_arrives_with_its_chain() {
     assert_eq!(
         levels,
         [
-            "stage `probe` failed".to_string(),
+            format!("stage `probe` failed at step 2, t = {:.6} s", sim.time()),
             "probe reading `warm` is not a number".to_string(),
             "warm".parse::<f64>().unwrap_err().to_string(),
         ]
@@ -213,9 +239,12 @@ fn pipeline_edits_name_the_missing_stage() {
         .insert_after("forcez", Box::new(Probe { text: "1" }))
         .expect_err("no stage forcez");
     assert_eq!(sim.stage_names(), before, "nothing inserted");
-    assert_eq!(err.unknown.missing, "forcez");
-    assert_eq!(err.unknown.present, before);
-    assert_eq!(err.unknown.rejected, Some("probe"));
+    let PipelineEditError::UnknownStage(unknown) = &err.error else {
+        panic!("unexpected error {err:?}");
+    };
+    assert_eq!(unknown.missing, "forcez");
+    assert_eq!(unknown.present, before);
+    assert_eq!(unknown.rejected, Some(Probe::NAME));
     let text = err.to_string();
     assert!(
         text.contains("`forcez`") && text.contains("`probe`") && text.contains("forces"),
@@ -226,11 +255,11 @@ fn pipeline_edits_name_the_missing_stage() {
     // The rejected stage comes back and can go where it belongs.
     let stage = err.into_stage();
     sim.pipeline_mut()
-        .insert_before("time-step", stage)
+        .insert_before(TimeStepSelection::NAME, stage)
         .expect("time-step is a stage");
     let names = sim.stage_names();
     let at = |n: &str| names.iter().position(|&s| s == n).expect("present");
-    assert_eq!(at("probe") + 1, at("time-step"));
+    assert_eq!(at(Probe::NAME) + 1, at(TimeStepSelection::NAME));
 
     let err = sim
         .pipeline_mut()
@@ -239,11 +268,11 @@ fn pipeline_edits_name_the_missing_stage() {
         .expect_err("absent");
     assert_eq!(
         err,
-        UnknownStage {
+        PipelineEditError::UnknownStage(UnknownStage {
             missing: "nothing".into(),
             present: names.clone(),
             rejected: None,
-        }
+        })
     );
     assert!(err.to_string().contains("`nothing`"));
     let err = sim
@@ -253,7 +282,10 @@ fn pipeline_edits_name_the_missing_stage() {
         .expect_err("absent");
     // Into SimError with `?`, for functions that return it.
     let as_sim: SimError = err.into();
-    assert!(matches!(&as_sim, SimError::Pipeline(u) if u.missing == "nothing"));
-    assert!(sim.pipeline_mut().remove("probe").is_ok());
-    assert!(!sim.pipeline_mut().contains("probe"));
+    assert!(matches!(
+        &as_sim,
+        SimError::Pipeline(PipelineEditError::UnknownStage(u)) if u.missing == "nothing"
+    ));
+    assert!(sim.pipeline_mut().remove(Probe::NAME).is_ok());
+    assert!(!sim.pipeline_mut().contains(Probe::NAME));
 }

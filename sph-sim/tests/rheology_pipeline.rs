@@ -6,7 +6,7 @@
 
 use sph_rheology::{CrossConfig, PowerLawConfig, RheologyConfig, Units};
 use sph_sim::scene::Scene;
-use sph_sim::stages::{Rheology, StrainRate};
+use sph_sim::stages::{NonPressureForces, PressureStart, Rheology, StrainRate};
 use sph_sim::{Material, Real, Recorder, Simulation, Vector};
 
 fn cross(n: Real) -> RheologyConfig {
@@ -71,9 +71,12 @@ fn shear_dependent_scenes_compute_viscosity_after_the_divergence_solve() {
     let sim = Simulation::new(&scene).expect("valid");
     let names = sim.stage_names();
     let at = |name: &str| names.iter().position(|n| *n == name).expect(name);
-    assert!(at("divergence") < at(StrainRate::NAME), "{names:?}");
+    assert!(at(PressureStart::NAME) < at(StrainRate::NAME), "{names:?}");
     assert_eq!(at(StrainRate::NAME) + 1, at(Rheology::NAME), "{names:?}");
-    assert!(at(Rheology::NAME) < at("forces"), "{names:?}");
+    assert!(
+        at(Rheology::NAME) < at(NonPressureForces::NAME),
+        "{names:?}"
+    );
     assert_eq!(sim.tracked_materials(), ["water", "paint"]);
     // Particles start at their model's viscosity at rest.
     let f = sim.fluid();

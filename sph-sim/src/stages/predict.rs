@@ -1,0 +1,56 @@
+//! The `predict` stage: velocities advanced by the accelerations.
+
+use sph_solvers::parallel;
+
+use super::{Access, Field, Stage, solver_failed};
+use crate::{SimError, StepStats, World};
+
+/// `v* = v + dt a`, then the implicit viscosity correction if the solver has one.
+pub struct VelocityPrediction;
+
+impl VelocityPrediction {
+    /// Stage name.
+    pub const NAME: &'static str = "predict";
+}
+
+impl Stage for VelocityPrediction {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn access(&self) -> Option<Access> {
+        Some(Access::new(
+            &[
+                Field::Velocity,
+                Field::Acceleration,
+                Field::Viscosity,
+                Field::Density,
+                Field::Mass,
+                Field::NeighborLists,
+                Field::KernelCache,
+                Field::TimeStep,
+            ],
+            &[Field::Velocity],
+        ))
+    }
+
+    fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
+        use rayon::prelude::*;
+        let dt = world.dt;
+        let acc = &world.fluid.acceleration;
+        world
+            .fluid
+            .velocity
+            .par_iter_mut()
+            .zip(acc.par_iter())
+            .with_min_len(parallel::CHUNK)
+            .for_each(|(v, a)| *v += dt * *a);
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        for visc in parts.viscosity {
+            visc.correct_velocity(parts.fluid, &parts.ctx)
+                .map_err(&fail)?;
+        }
+        Ok(())
+    }
+}

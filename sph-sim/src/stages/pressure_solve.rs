@@ -1,0 +1,47 @@
+//! The `pressure` stage: the pressure solver's second call of a step.
+
+use super::{Access, Field, Stage, solver_failed};
+use crate::{SimError, StepStats, World};
+
+/// Second call of the pressure solver (DFSPH: constant-density solve; WCSPH: pressure
+/// acceleration).
+pub struct PressureSolve;
+
+impl PressureSolve {
+    /// Stage name.
+    pub const NAME: &'static str = "pressure";
+}
+
+impl Stage for PressureSolve {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn access(&self) -> Option<Access> {
+        Some(Access::new(
+            &[
+                Field::Density,
+                Field::Velocity,
+                Field::Mass,
+                Field::RestDensity,
+                Field::NeighborLists,
+                Field::KernelCache,
+                Field::TimeStep,
+            ],
+            &[Field::Velocity, Field::Pressure],
+        ))
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        let report = parts
+            .pressure
+            .correct_density(parts.fluid, &parts.ctx)
+            .map_err(fail)?;
+        stats.pressure_iterations = report.iterations;
+        stats.pressure_solver_error = report.error;
+        stats.boundary_force = world.pressure.boundary_force();
+        Ok(())
+    }
+}

@@ -1,0 +1,47 @@
+//! The `divergence` stage: the pressure solver's first call of a step.
+
+use super::{Access, Field, Stage, solver_failed};
+use crate::{SimError, StepStats, World};
+
+/// First call of the pressure solver in a step, [`sph_solvers::PressureSolver::correct_divergence`]
+/// (DFSPH: divergence-free solve; WCSPH: equation of state). Its name is the same for every
+/// solver.
+pub struct PressureStart;
+
+impl PressureStart {
+    /// Stage name.
+    pub const NAME: &'static str = "divergence";
+}
+
+impl Stage for PressureStart {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn access(&self) -> Option<Access> {
+        Some(Access::new(
+            &[
+                Field::Density,
+                Field::Velocity,
+                Field::Mass,
+                Field::RestDensity,
+                Field::NeighborLists,
+                Field::KernelCache,
+                Field::TimeStep,
+            ],
+            &[Field::Velocity, Field::Pressure],
+        ))
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let fail = solver_failed(world.step, world.time);
+        let parts = world.parts();
+        let report = parts
+            .pressure
+            .correct_divergence(parts.fluid, &parts.ctx)
+            .map_err(fail)?;
+        stats.divergence_iterations = report.iterations;
+        stats.divergence_solver_error = report.error;
+        Ok(())
+    }
+}

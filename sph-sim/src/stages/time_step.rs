@@ -1,0 +1,110 @@
+//! The `time-step` stage: the step size of the CFL condition and the solvers' bounds.
+
+use sph_kernels::math::Real;
+use sph_solvers::{SavedState, StateError, parallel};
+
+use super::{Access, Field, Stage, solver_failed};
+use crate::{SimError, StepStats, World};
+
+/// Chooses the step size from the predicted speeds and the solvers' bounds (MODEL.md section 7)
+/// and, for iterative pressure solvers, from their iteration count: the step shrinks by 20%
+/// after a step that needed more than [`TimeStepSelection::MAX_ITERATIONS`] iterations and
+/// grows by at most 10% per step otherwise (as the iteration-steered CFL of SPlisHSPlasH), since
+/// a step that compresses the fluid by much more than the tolerance costs many iterations and
+/// makes the correction violent.
+#[derive(Default)]
+pub struct TimeStepSelection {
+    /// The step chosen last, before it was shortened to land on a frame.
+    chosen: Real,
+}
+
+impl TimeStepSelection {
+    /// Stage name.
+    pub const NAME: &'static str = "time-step";
+    /// Pressure iterations above which the next step shrinks.
+    pub const MAX_ITERATIONS: usize = 20;
+    /// Pressure iterations below which the next step may grow.
+    pub const MIN_ITERATIONS: usize = 5;
+}
+
+impl Stage for TimeStepSelection {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn access(&self) -> Option<Access> {
+        Some(Access::new(
+            &[
+                Field::Velocity,
+                Field::Acceleration,
+                Field::Viscosity,
+                Field::TimeStep,
+            ],
+            &[Field::TimeStep],
+        ))
+    }
+
+    fn save_state(&self) -> SavedState {
+        SavedState::new().with("chosen", vec![self.chosen])
+    }
+
+    fn restore_state(&mut self, mut state: SavedState) -> Result<(), StateError> {
+        self.chosen = state.take_number("chosen")?;
+        state.finish()
+    }
+
+    fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
+        let f = &world.fluid;
+        let dt_prev = if self.chosen > 0.0 {
+            self.chosen
+        } else {
+            world.dt
+        };
+        let v_max = parallel::max_of(f.len(), |i| {
+            (f.velocity[i] + dt_prev * f.acceleration[i]).length()
+        });
+        let r = world.particle_radius;
+        let bounds = std::iter::once(world.pressure.max_time_step(r))
+            .chain(world.viscosity.iter().map(|v| v.max_time_step(f, r)));
+        let steer = match world.time_stepping {
+            sph_solvers::TimeStepping::Adaptive { .. } if world.step > 1 => {
+                let it = world.last_pressure_iterations;
+                if it > Self::MAX_ITERATIONS {
+                    Some(0.8 * dt_prev)
+                } else if it < Self::MIN_ITERATIONS {
+                    Some(1.1 * dt_prev)
+                } else {
+                    Some(dt_prev)
+                }
+            }
+            sph_solvers::TimeStepping::Adaptive { .. } => Some(dt_prev),
+            _ => None,
+        };
+        let pressure_bound = world.pressure.max_time_step(r);
+        world.dt = world
+            .time_stepping
+            .select(v_max, r, bounds.chain([steer]))
+            .map_err(solver_failed(world.step, world.time))?;
+        world.flow_dt = world
+            .time_stepping
+            .select(v_max, r, [pressure_bound, steer])
+            .unwrap_or(world.dt)
+            .max(world.dt);
+        self.chosen = world.dt;
+        // Land on the next frame or the end of the run rather than step past it (adaptive
+        // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
+        // into the step before, so no sliver steps arise.
+        if let (sph_solvers::TimeStepping::Adaptive { .. }, Some(stop)) =
+            (world.time_stepping, world.next_stop)
+        {
+            let remaining = stop - world.time;
+            if remaining > 0.0 && remaining < 1.01 * world.dt {
+                world.dt = remaining;
+            } else if remaining > 0.0 && remaining < 2.0 * world.dt {
+                world.dt = 0.5 * remaining;
+            }
+        }
+        stats.dt = world.dt;
+        Ok(())
+    }
+}
