@@ -2,6 +2,9 @@
 //! `cargo test` only compiles examples), pipeline edits and their errors, and errors of user
 //! stages and solvers with their chain of causes.
 
+// `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#![allow(clippy::unnecessary_cast)]
+
 use std::error::Error;
 
 use sph_sim::stages::{

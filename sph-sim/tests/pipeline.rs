@@ -1,6 +1,9 @@
 //! The `Pipeline` and its builder: edits by name, the declared-access check at every edit, the
 //! step and time on a stage's error, and which stages a scene gets.
 
+// `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+#![allow(clippy::unnecessary_cast)]
+
 use sph_rheology::{CrossConfig, RheologyConfig, Units};
 use sph_sim::scene::{Boundary, BoxShape, PressureConfig, Scene};
 use sph_sim::stages::{

@@ -60,6 +60,23 @@ pub(crate) fn solver_failed(
     }
 }
 
+/// What a call of the [`sph_solvers::PressureSolver`] may read and write, whichever the solver
+/// (both pressure stages declare it): DFSPH corrects velocities, WCSPH sets pressures first.
+pub(crate) fn pressure_solver_access() -> Access {
+    Access::new(
+        &[
+            Field::Density,
+            Field::Velocity,
+            Field::Mass,
+            Field::RestDensity,
+            Field::NeighborLists,
+            Field::KernelCache,
+            Field::TimeStep,
+        ],
+        &[Field::Velocity, Field::Pressure],
+    )
+}
+
 /// One stage of the time step.
 ///
 /// # The step's contract

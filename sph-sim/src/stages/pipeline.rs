@@ -234,3 +234,34 @@ impl fmt::Display for Pipeline {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stages::DensitySummation;
+
+    /// Two stages, put in without the access check (only their names matter here).
+    fn divergence_after_density() -> Pipeline {
+        Pipeline {
+            stages: vec![Box::new(DensitySummation), Box::new(PressureStart)],
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_of_the_wcsph_stage_names_restores() {
+        let saved = |first: &str| {
+            vec![
+                (DensitySummation::NAME.to_string(), SavedState::new()),
+                (first.to_string(), SavedState::new()),
+            ]
+        };
+        let mut pipeline = divergence_after_density();
+        assert_eq!(pipeline.restore_states(saved("equation-of-state")), Ok(()));
+        assert_eq!(pipeline.restore_states(saved(PressureStart::NAME)), Ok(()));
+        let (what, why) = pipeline
+            .restore_states(saved("viscosity"))
+            .expect_err("another stage");
+        assert_eq!(what, "pipeline");
+        assert!(why.contains("density > viscosity"), "{why}");
+    }
+}

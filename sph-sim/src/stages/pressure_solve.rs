@@ -1,6 +1,6 @@
 //! The `pressure` stage: the pressure solver's second call of a step.
 
-use super::{Access, Field, Stage, solver_failed};
+use super::{Access, Stage, pressure_solver_access, solver_failed};
 use crate::{SimError, StepStats, World};
 
 /// Second call of the pressure solver (DFSPH: constant-density solve; WCSPH: pressure
@@ -18,18 +18,7 @@ impl Stage for PressureSolve {
     }
 
     fn access(&self) -> Option<Access> {
-        Some(Access::new(
-            &[
-                Field::Density,
-                Field::Velocity,
-                Field::Mass,
-                Field::RestDensity,
-                Field::NeighborLists,
-                Field::KernelCache,
-                Field::TimeStep,
-            ],
-            &[Field::Velocity, Field::Pressure],
-        ))
+        Some(pressure_solver_access())
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {

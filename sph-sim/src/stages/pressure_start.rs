@@ -1,6 +1,6 @@
 //! The `divergence` stage: the pressure solver's first call of a step.
 
-use super::{Access, Field, Stage, solver_failed};
+use super::{Access, Stage, pressure_solver_access, solver_failed};
 use crate::{SimError, StepStats, World};
 
 /// First call of the pressure solver in a step, [`sph_solvers::PressureSolver::correct_divergence`]
@@ -19,18 +19,7 @@ impl Stage for PressureStart {
     }
 
     fn access(&self) -> Option<Access> {
-        Some(Access::new(
-            &[
-                Field::Density,
-                Field::Velocity,
-                Field::Mass,
-                Field::RestDensity,
-                Field::NeighborLists,
-                Field::KernelCache,
-                Field::TimeStep,
-            ],
-            &[Field::Velocity, Field::Pressure],
-        ))
+        Some(pressure_solver_access())
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {

@@ -46,12 +46,14 @@ impl Stage for Rheology {
         let f = &mut world.fluid;
         let n = f.len();
         let Some(rates) = f.scalars.iter().position(|s| s.name == StrainRate::FIELD) else {
-            return Err(SimError::Other(format!(
-                "stage `{}` needs the field `{}`: put the `{}` stage before it",
+            return Err(SimError::stage(
                 Self::NAME,
-                StrainRate::FIELD,
-                StrainRate::NAME
-            )));
+                format!(
+                    "the field `{}` is missing: put the `{}` stage before it",
+                    StrainRate::FIELD,
+                    StrainRate::NAME
+                ),
+            ));
         };
         let factor = f.scalars.iter().position(|s| s.name == Self::FACTOR_FIELD);
         let (rates, factor) = (
