@@ -77,6 +77,20 @@ pub(crate) fn pressure_solver_access() -> Access {
     )
 }
 
+/// One call of the world's pressure solver, its error naming the step and the time.
+pub(crate) fn call_pressure_solver(
+    world: &mut World,
+    call: impl FnOnce(
+        &mut dyn sph_solvers::PressureSolver,
+        &mut sph_solvers::FluidParticles,
+        &sph_solvers::StepContext,
+    ) -> Result<sph_solvers::SolveReport, sph_solvers::SolverError>,
+) -> Result<sph_solvers::SolveReport, SimError> {
+    let fail = solver_failed(world.step, world.time);
+    let parts = world.parts();
+    call(parts.pressure, parts.fluid, &parts.ctx).map_err(fail)
+}
+
 /// One stage of the time step.
 ///
 /// # The step's contract

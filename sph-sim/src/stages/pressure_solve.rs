@@ -1,6 +1,6 @@
 //! The `pressure` stage: the pressure solver's second call of a step.
 
-use super::{Access, Stage, pressure_solver_access, solver_failed};
+use super::{Access, Stage, call_pressure_solver, pressure_solver_access};
 use crate::{SimError, StepStats, World};
 
 /// Second call of the pressure solver (DFSPH: constant-density solve; WCSPH: pressure
@@ -22,12 +22,7 @@ impl Stage for PressureSolve {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        let fail = solver_failed(world.step, world.time);
-        let parts = world.parts();
-        let report = parts
-            .pressure
-            .correct_density(parts.fluid, &parts.ctx)
-            .map_err(fail)?;
+        let report = call_pressure_solver(world, |p, fluid, ctx| p.correct_density(fluid, ctx))?;
         stats.pressure_iterations = report.iterations;
         stats.pressure_solver_error = report.error;
         stats.boundary_force = world.pressure.boundary_force();

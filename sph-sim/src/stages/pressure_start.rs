@@ -1,6 +1,6 @@
 //! The `divergence` stage: the pressure solver's first call of a step.
 
-use super::{Access, Stage, pressure_solver_access, solver_failed};
+use super::{Access, Stage, call_pressure_solver, pressure_solver_access};
 use crate::{SimError, StepStats, World};
 
 /// First call of the pressure solver in a step, [`sph_solvers::PressureSolver::correct_divergence`]
@@ -23,12 +23,7 @@ impl Stage for PressureStart {
     }
 
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
-        let fail = solver_failed(world.step, world.time);
-        let parts = world.parts();
-        let report = parts
-            .pressure
-            .correct_divergence(parts.fluid, &parts.ctx)
-            .map_err(fail)?;
+        let report = call_pressure_solver(world, |p, fluid, ctx| p.correct_divergence(fluid, ctx))?;
         stats.divergence_iterations = report.iterations;
         stats.divergence_solver_error = report.error;
         Ok(())
