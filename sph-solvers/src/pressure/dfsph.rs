@@ -20,28 +20,21 @@ const WARM_START: Real = 0.5;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DfsphParams {
     /// Average density error at which the constant-density solver stops, as a fraction of the
-    /// rest density (0.0001 = 0.01%, the default of SPlisHSPlasH). The pressure field a solve
-    /// leaves is accurate to about `rho0 tolerance (dx / dt)^2`: at 0.05% the pressure of the
-    /// resting tank of the hydrostatic validation is off by 5%.
+    /// rest density (0.0001 = 0.01%). The pressure a solve leaves is accurate to about
+    /// `rho0 tolerance (dx / dt)^2` (ARCHITECTURE.md, "DFSPH tolerances, minimum iterations and
+    /// warm start").
     pub density_tolerance: Real,
     /// Average `Drho/Dt` at which the divergence-free solver stops, as a fraction of
     /// `rho0 / dt` (0.001 = 0.1%).
     pub divergence_tolerance: Real,
-    /// Iterations of the constant-density solver: at least this many. Bender & Koschier ask
-    /// for 2; the default 0 stops as soon as the average error is within tolerance. The SPH
-    /// density of particle layers sliding past each other varies (by up to 9e-4 of the rest
-    /// density over half a spacing of slide with Wendland C2, 5e-4 with the cubic spline), and
-    /// a solve that always iterates corrects that variation at every step: a drag on any shear
-    /// flow, growing with the number of steps. Measured in the Poiseuille channel of
-    /// `tests/channel.rs` at 20 particles across: steady profile off by 3.9% with 2, 0.34%
-    /// with 0.
+    /// Iterations of the constant-density solver: at least this many. The default 0 stops as
+    /// soon as the average error is within tolerance; a forced iteration drags on shear flows
+    /// (ARCHITECTURE.md, "DFSPH tolerances, minimum iterations and warm start").
     pub min_density_iterations: usize,
     /// Iterations of the constant-density solver: at most this many.
     pub max_density_iterations: usize,
-    /// Iterations of the divergence-free solver: at least this many. Bender & Koschier ask for
-    /// 1; the default 0 stops when the average rate is within tolerance, for the reason given at
-    /// `min_density_iterations` (measured with 1: the centre-line speed of the Poiseuille
-    /// channel 1.1% low after one viscous time at 40 particles across).
+    /// Iterations of the divergence-free solver: at least this many. The default 0 stops when
+    /// the average rate is within tolerance, for the reason given at `min_density_iterations`.
     pub min_divergence_iterations: usize,
     /// Iterations of the divergence-free solver: at most this many.
     pub max_divergence_iterations: usize,
@@ -58,11 +51,9 @@ pub struct DfsphParams {
     /// Relaxation factor `omega` of the projected Jacobi updates
     /// `kappa_i <- max(0, kappa_i + omega alpha_i r_i / dt^2)`. The iteration converges for
     /// `omega < 2 / lambda_max`, `lambda_max` the largest eigenvalue of the diagonally scaled
-    /// pressure operator (`sph_kernels::LatticeSums::pressure_eigenvalue`). At `h = 2 dx` it is
-    /// 2.60 for Wendland C2 and 2.81 for the cubic spline on the simple cubic lattice, and with
-    /// the cubic spline 3.0, 3.2 and 3.4 on that lattice jittered by 0.1, 0.2 and 0.3 dx
-    /// (ARCHITECTURE.md has the analysis). Scenes set `1.4 / lambda_max` (0.54 and 0.50); the
-    /// default 0.5 is the cubic spline's.
+    /// pressure operator (`sph_kernels::LatticeSums::pressure_eigenvalue`); scenes set
+    /// `1.4 / lambda_max`, and the default 0.5 is the cubic spline's at `h = 2 dx`
+    /// (ARCHITECTURE.md, "DFSPH relaxation").
     pub relaxation: Real,
     /// Factor from the solver's pressure to the pressure it reports: `M` of
     /// `sph_kernels::LatticeSums::gradient_normalization`. The SPH pressure force of a linear
