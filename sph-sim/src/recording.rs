@@ -54,6 +54,8 @@ pub struct Recorder {
     pvd: Option<PvdWriter>,
     /// Materials with columns in `stats.csv`.
     materials: usize,
+    /// The stages' own columns of `stats.csv` (the pipeline's when the recorder was created).
+    stage_columns: Vec<String>,
     /// Frames between checkpoints (`None`: no checkpoints).
     checkpoint_every: Option<usize>,
 }
@@ -91,11 +93,16 @@ impl Recorder {
         }
         sph_io::write_json_pretty(out.join("scene.json"), sim.scene())?;
         let materials = sim.tracked_materials();
-        let stats = stats(out.join("stats.csv"), &StepStats::columns(materials))?;
+        let stage_columns = sim.pipeline().statistics();
+        let stats = stats(
+            out.join("stats.csv"),
+            &StepStats::columns(materials, &stage_columns),
+        )?;
         Ok(Self {
             out: out.to_path_buf(),
             stats,
             materials: materials.len(),
+            stage_columns,
             frames_written: 0,
             write_frames,
             format: FrameFormat::Ply,
@@ -220,7 +227,8 @@ fn with_frame(
 
 impl Observer for Recorder {
     fn on_step(&mut self, _sim: &Simulation, stats: &StepStats) -> Result<(), SimError> {
-        self.stats.write_row(&stats.csv_row(self.materials))?;
+        self.stats
+            .write_row(&stats.csv_row(self.materials, &self.stage_columns))?;
         Ok(())
     }
 

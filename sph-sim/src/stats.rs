@@ -50,9 +50,30 @@ pub struct StepStats {
     /// Per material, in the scene's order, for scenes with a shear-dependent viscosity (empty
     /// otherwise).
     pub materials: Vec<MaterialStats>,
+    /// Values stages recorded for their own columns ([`crate::Stage::statistics`]), by column
+    /// name, in the order they were recorded.
+    pub recorded: Vec<(String, f64)>,
 }
 
 impl StepStats {
+    /// Records `value` in the column `column` of this step's row; the column must be one that
+    /// the recording stage names in [`crate::Stage::statistics`] (other names are not
+    /// written). A second value for the same column replaces the first.
+    pub fn record(&mut self, column: &str, value: f64) {
+        match self.recorded.iter_mut().find(|(c, _)| c == column) {
+            Some((_, v)) => *v = value,
+            None => self.recorded.push((column.to_string(), value)),
+        }
+    }
+
+    /// The value a stage recorded in `column` this step, if any.
+    pub fn recorded(&self, column: &str) -> Option<f64> {
+        self.recorded
+            .iter()
+            .find(|(c, _)| c == column)
+            .map(|&(_, v)| v)
+    }
+
     /// Column names of `stats.csv`, in order.
     pub const COLUMNS: [&'static str; 14] = [
         "step",
@@ -73,19 +94,22 @@ impl StepStats {
 
     /// Column names of `stats.csv`: [`Self::COLUMNS`], then `mean_viscosity_<name>` and
     /// `mean_shear_rate_<name>` for each material of `per_material`, in order (the scene's
-    /// materials when it tracks them, see `Simulation::tracked_materials`).
-    pub fn columns<S: AsRef<str>>(per_material: &[S]) -> Vec<String> {
+    /// materials when it tracks them, see `Simulation::tracked_materials`), then the stages'
+    /// own columns `stage_columns` ([`crate::Pipeline::statistics`]).
+    pub fn columns<S: AsRef<str>>(per_material: &[S], stage_columns: &[String]) -> Vec<String> {
         let mut columns: Vec<String> = Self::COLUMNS.iter().map(|c| c.to_string()).collect();
         for name in per_material {
             columns.push(format!("mean_viscosity_{}", name.as_ref()));
             columns.push(format!("mean_shear_rate_{}", name.as_ref()));
         }
+        columns.extend(stage_columns.iter().cloned());
         columns
     }
 
-    /// The row of `stats.csv` for the header [`Self::columns`] of `materials` materials: a
-    /// material the step did not record is written as NaN.
-    pub fn csv_row(&self, materials: usize) -> Vec<sph_io::CsvValue> {
+    /// The row of `stats.csv` for the header [`Self::columns`] of `materials` materials and
+    /// the stages' columns `stage_columns`: a material or a column the step did not record is
+    /// written as NaN.
+    pub fn csv_row(&self, materials: usize, stage_columns: &[String]) -> Vec<sph_io::CsvValue> {
         let mut row = self.fixed_row();
         for m in 0..materials {
             let s = self.materials.get(m).copied().unwrap_or(MaterialStats {
@@ -95,6 +119,9 @@ impl StepStats {
             });
             row.push((s.mean_viscosity as f64).into());
             row.push((s.mean_shear_rate as f64).into());
+        }
+        for column in stage_columns {
+            row.push(self.recorded(column).unwrap_or(f64::NAN).into());
         }
         row
     }

@@ -155,6 +155,13 @@ pub trait Stage: Send {
     fn access(&self) -> Option<Access> {
         None
     }
+    /// Columns of `stats.csv` the stage fills in every step with [`StepStats::record`], in a
+    /// stable order (for example one per material, `mean_temperature_<material>`). The
+    /// recorder writes them after the built-in columns, in pipeline order; a column the stage
+    /// did not record in a step is written as NaN. The default: none.
+    fn statistics(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// The state the stage carries from one step into the next, for a checkpoint. Stages
     /// without such state keep the default, which saves nothing.
     fn save_state(&self) -> SavedState {

@@ -42,6 +42,11 @@ impl Pipeline {
         self.stages.iter().map(|s| s.name()).collect()
     }
 
+    /// The columns of `stats.csv` the stages record ([`Stage::statistics`]), in pipeline order.
+    pub fn statistics(&self) -> Vec<String> {
+        self.stages.iter().flat_map(|s| s.statistics()).collect()
+    }
+
     /// Every stage's name and declared access, in order (`None`: the stage declares nothing).
     pub fn access(&self) -> Vec<(&'static str, Option<Access>)> {
         self.stages.iter().map(|s| (s.name(), s.access())).collect()
