@@ -65,6 +65,24 @@ pub enum BoundaryError {
         /// Estimated particle count.
         estimate: Real,
     },
+    /// The arrays of a [`crate::BoundaryParticles`] differ in length.
+    #[error(
+        "boundary particle arrays differ in length: {position} positions, {normal} normals, \
+         {volume} volumes, {velocity} velocities"
+    )]
+    FieldLengths {
+        /// Positions.
+        position: usize,
+        /// Normals.
+        normal: usize,
+        /// Volumes.
+        volume: usize,
+        /// Velocities.
+        velocity: usize,
+    },
+    /// A reordering that is not a permutation of the boundary particles.
+    #[error("invalid reordering of the boundary particles")]
+    Permutation(#[from] sph_neighbors::NeighborError),
     /// The sampler produced no particle (for example a box with every wall switched off).
     #[error("the {what} sampling produced no particles")]
     Empty {

@@ -1,6 +1,9 @@
 //! Storage of boundary particles.
 
 use sph_kernels::math::{Real, Vector};
+use sph_neighbors::{apply_permutation, validate_permutation};
+
+use crate::BoundaryError;
 
 /// Static boundary particles (Akinci et al. 2012), structure of arrays.
 ///
@@ -107,5 +110,33 @@ impl BoundaryParticles {
     pub fn is_consistent(&self) -> bool {
         let n = self.position.len();
         self.normal.len() == n && self.volume.len() == n && self.velocity.len() == n
+    }
+
+    /// Reorders every array: new index `k` takes old particle `perm[k]` (the gather of the
+    /// fluid fields, [`sph_neighbors::apply_permutation`]). The simulation sorts its static
+    /// boundary along a Morton curve once, with `sph_neighbors::morton_permutation`.
+    ///
+    /// # Errors
+    ///
+    /// [`BoundaryError::FieldLengths`] when the arrays differ in length,
+    /// [`BoundaryError::Permutation`] when `perm` is not a permutation of `0..len()`; nothing
+    /// is changed then.
+    pub fn permute(&mut self, perm: &[u32]) -> Result<(), BoundaryError> {
+        if !self.is_consistent() {
+            return Err(BoundaryError::FieldLengths {
+                position: self.position.len(),
+                normal: self.normal.len(),
+                volume: self.volume.len(),
+                velocity: self.velocity.len(),
+            });
+        }
+        validate_permutation(perm)?;
+        // The lengths are checked by the first gather, before anything moves.
+        let mut scratch = Vec::new();
+        apply_permutation(&mut self.position, perm, &mut scratch)?;
+        apply_permutation(&mut self.normal, perm, &mut scratch)?;
+        apply_permutation(&mut self.velocity, perm, &mut scratch)?;
+        apply_permutation(&mut self.volume, perm, &mut Vec::new())?;
+        Ok(())
     }
 }

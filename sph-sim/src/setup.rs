@@ -825,11 +825,7 @@ pub(crate) fn build(
         }
         // Static for the whole run: sort once along a Morton curve for memory locality.
         let perm = sph_neighbors::morton_permutation(&boundary.position, h);
-        let gather = |v: &mut Vec<Vector>| *v = perm.iter().map(|&k| v[k as usize]).collect();
-        gather(&mut boundary.position);
-        gather(&mut boundary.normal);
-        gather(&mut boundary.velocity);
-        boundary.volume = perm.iter().map(|&k| boundary.volume[k as usize]).collect();
+        boundary.permute(&perm)?;
     }
 
     // Domain the fluid must stay in: around the containers and the obstacles.

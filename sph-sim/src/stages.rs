@@ -259,7 +259,10 @@ impl Stage for NeighborSearch {
         let nerr = |source| SimError::Neighbors { step, source };
         if self.reorder_interval > 0 && (step - 1).is_multiple_of(self.reorder_interval as u64) {
             let perm = morton_permutation(&world.fluid.position, h);
-            world.fluid.permute(&perm);
+            world
+                .fluid
+                .permute(&perm)
+                .map_err(solver_failed(step, world.time))?;
             world.pressure.reorder(&perm);
             for visc in &mut world.viscosity {
                 visc.reorder(&perm);

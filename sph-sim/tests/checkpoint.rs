@@ -4,7 +4,7 @@
 
 use sph_rheology::{CrossConfig, RheologyConfig, Units};
 use sph_sim::scene::{Boundary, PressureConfig, Scene};
-use sph_sim::sph_solvers::{FluidParticles, SavedState};
+use sph_sim::sph_solvers::{Column, FieldValue, FieldVisitor, FluidParticles, SavedState};
 use sph_sim::stages::{StrainRate, TimeStepSelection};
 use sph_sim::{Checkpoint, CheckpointError, Material, SimError, Simulation};
 
@@ -56,38 +56,47 @@ fn steps(sim: &mut Simulation, n: usize) {
     }
 }
 
-/// Asserts that two particle sets are the same bit for bit, field by field.
+/// Every field's name and values as bit patterns, in the order of the field list.
+struct Bits(Vec<(String, Vec<u64>)>);
+
+impl FieldVisitor for Bits {
+    type Error = std::convert::Infallible;
+    fn visit<T: FieldValue>(&mut self, name: &str, values: &[T]) -> Result<(), Self::Error> {
+        let bits: Vec<u64> = match T::column(values) {
+            Column::U32(v) => v.iter().map(|&x| u64::from(x)).collect(),
+            Column::U16(v) => v.iter().map(|&x| u64::from(x)).collect(),
+            Column::Real(v) => v.iter().map(|x| x.to_bits()).collect(),
+            Column::Vector(v) => v
+                .iter()
+                .flat_map(|p| p.to_array())
+                .map(|x| x.to_bits())
+                .collect(),
+            Column::Matrix(v) => v
+                .iter()
+                .flat_map(|m| m.to_cols_array())
+                .map(|x| x.to_bits())
+                .collect(),
+        };
+        self.0.push((name.to_string(), bits));
+        Ok(())
+    }
+}
+
+fn bits(f: &FluidParticles) -> Vec<(String, Vec<u64>)> {
+    let mut b = Bits(Vec::new());
+    let Ok(()) = f.for_each_field(&mut b);
+    b.0
+}
+
+/// Asserts that two particle sets are the same bit for bit, field by field (every field,
+/// built-in and extra, by walking the field list).
 fn assert_bitwise_equal(a: &FluidParticles, b: &FluidParticles) {
     assert_eq!(a.id, b.id, "ids (particle order)");
-    assert_eq!(a.material, b.material, "materials");
-    let vectors = [
-        ("position", &a.position, &b.position),
-        ("velocity", &a.velocity, &b.velocity),
-        ("acceleration", &a.acceleration, &b.acceleration),
-    ];
-    for (name, x, y) in vectors {
-        let bits = |v: &Vec<sph_sim::Vector>| -> Vec<[u64; 3]> {
-            v.iter()
-                .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
-                .collect()
-        };
-        assert!(bits(x) == bits(y), "{name} differs");
-    }
-    let scalars = [
-        ("density", &a.density, &b.density),
-        ("pressure", &a.pressure, &b.pressure),
-        ("mass", &a.mass, &b.mass),
-        ("rest_density", &a.rest_density, &b.rest_density),
-        ("viscosity", &a.viscosity, &b.viscosity),
-    ];
-    let bits = |v: &[sph_sim::Real]| -> Vec<u64> { v.iter().map(|x| x.to_bits()).collect() };
-    for (name, x, y) in scalars {
-        assert!(bits(x) == bits(y), "{name} differs");
-    }
-    assert_eq!(a.scalars.len(), b.scalars.len(), "scalar fields");
-    for (x, y) in a.scalars.iter().zip(&b.scalars) {
-        assert_eq!(x.name, y.name);
-        assert!(bits(&x.values) == bits(&y.values), "{} differs", x.name);
+    let (a, b) = (bits(a), bits(b));
+    let names = |f: &[(String, Vec<u64>)]| f.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b), "fields");
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} differs");
     }
 }
 
@@ -275,7 +284,7 @@ fn truncated_damaged_and_foreign_files_are_refused() {
     let e = read_error(&version);
     assert_eq!(
         e.to_string(),
-        "run/checkpoint.bin: checkpoint format version 7, but this build reads version 1"
+        "run/checkpoint.bin: checkpoint format version 7, but this build reads version 2"
     );
 
     let mut width = bytes.clone();
@@ -340,4 +349,38 @@ fn a_checkpoint_of_another_scene_is_refused_naming_the_field() {
     longer.end_time = 5.0;
     let sim = Simulation::from_checkpoint(&longer, checkpoint).expect("same scene");
     assert_eq!(sim.steps(), 3);
+}
+
+#[test]
+fn extra_vector_and_tensor_fields_are_saved_with_the_particles() {
+    use sph_sim::kernels::math::Matrix;
+    let (scene, _) = checkpoint_bytes();
+    let mut sim = Simulation::new(&scene).expect("valid");
+    steps(&mut sim, 2);
+    let fluid = &mut sim.world_mut().fluid;
+    let normal = fluid
+        .insert_field("normal", sph_sim::Vector::ZERO)
+        .expect("new name");
+    let strain = fluid
+        .insert_field("strain_rate_tensor", Matrix::ZERO)
+        .expect("new name");
+    let ids: Vec<u32> = fluid.id.clone();
+    for (i, &id) in ids.iter().enumerate() {
+        let x = id as sph_sim::Real;
+        fluid.field_mut(normal).expect("key")[i] = sph_sim::Vector::new(x, -x, 0.5);
+        let m = &mut fluid.field_mut(strain).expect("key")[i];
+        m.x_axis.x = x;
+        m.z_axis.y = -2.0 * x;
+    }
+    let saved: FluidParticles = sim.fluid().clone();
+    let bytes = sim.checkpoint().to_bytes();
+    let checkpoint = Checkpoint::from_bytes(&bytes, "test bytes").expect("readable");
+    let restored = Simulation::from_checkpoint(&scene, checkpoint).expect("restores");
+    assert_eq!(restored.fluid().vectors.len(), 1);
+    assert_eq!(restored.fluid().tensors.len(), 1);
+    assert_bitwise_equal(&saved, restored.fluid());
+    assert!(
+        restored.checkpoint().to_bytes() == bytes,
+        "restore is exact"
+    );
 }

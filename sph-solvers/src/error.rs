@@ -37,6 +37,17 @@ pub enum SolverError {
         /// The particle count.
         expected: usize,
     },
+    /// An extra field's name is taken by a built-in field or an extra field of another type.
+    #[error("fluid field `{name}` exists already as a {kind} field")]
+    FieldName {
+        /// The name asked for.
+        name: String,
+        /// The kind of the field that has it (`built-in`, `scalar`, `vector`, `tensor`).
+        kind: &'static str,
+    },
+    /// A reordering that is not a permutation of the particles.
+    #[error("invalid reordering of the fluid particles")]
+    Permutation(#[from] sph_neighbors::NeighborError),
     /// An invalid solver parameter.
     #[error("solver parameter `{name}` = {value}: {reason}")]
     InvalidParameter {

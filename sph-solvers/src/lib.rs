@@ -60,6 +60,7 @@
 mod context;
 mod density;
 mod error;
+mod field;
 mod fluid;
 mod neighborhood;
 pub mod parallel;
@@ -72,7 +73,11 @@ mod viscosity;
 pub use context::{NeighborPair, StepContext};
 pub use density::compute_density;
 pub use error::SolverError;
-pub use fluid::{FluidParticles, ScalarField};
+pub use field::{
+    Column, ColumnMut, ExtraField, ExtraValue, FieldKey, FieldValue, FieldVisitor, FieldVisitorMut,
+    ScalarField, TensorField, VectorField,
+};
+pub use fluid::{FluidParticle, FluidParticles};
 pub use neighborhood::{Neighborhood, PairKernel};
 pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};
 pub use saved_state::{SavedState, StateError};

@@ -1,7 +1,10 @@
 //! The bytes of a checkpoint file: little-endian integers, `Real`s as their little-endian bit
 //! patterns (no text round trip), length-prefixed strings and arrays, and an FNV-1a checksum.
 
-use sph_kernels::math::{Real, Vector};
+use std::convert::Infallible;
+
+use sph_kernels::math::{Matrix, Real, Vector};
+use sph_solvers::{Column, ColumnMut, FieldValue, FieldVisitor, FieldVisitorMut};
 
 use super::CheckpointError;
 
@@ -58,6 +61,49 @@ impl Encoder {
             self.real(v.y);
             self.real(v.z);
         }
+    }
+
+    /// One particle field's values by their type, no length (the particle count is written
+    /// once); tensors column by column.
+    pub(super) fn column(&mut self, column: Column<'_>) {
+        match column {
+            Column::U32(xs) => xs.iter().for_each(|&x| self.u32(x)),
+            Column::U16(xs) => xs
+                .iter()
+                .for_each(|&x| self.bytes.extend_from_slice(&x.to_le_bytes())),
+            Column::Real(xs) => self.reals(xs),
+            Column::Vector(xs) => self.vectors(xs),
+            Column::Matrix(xs) => xs.iter().for_each(|m| self.reals(&m.to_cols_array())),
+        }
+    }
+}
+
+/// Writes every field it visits into the encoder, in visiting order.
+pub(super) struct WriteFields<'a>(pub(super) &'a mut Encoder);
+
+impl FieldVisitor for WriteFields<'_> {
+    type Error = Infallible;
+    fn visit<T: FieldValue>(&mut self, _name: &str, values: &[T]) -> Result<(), Infallible> {
+        self.0.column(T::column(values));
+        Ok(())
+    }
+}
+
+/// Reads `n` values of every field it visits from the decoder, in visiting order.
+pub(super) struct ReadFields<'a, 'b> {
+    pub(super) decoder: &'a mut Decoder<'b>,
+    pub(super) n: usize,
+}
+
+impl FieldVisitorMut for ReadFields<'_, '_> {
+    type Error = CheckpointError;
+    fn visit<T: FieldValue>(
+        &mut self,
+        name: &str,
+        values: &mut Vec<T>,
+    ) -> Result<(), CheckpointError> {
+        let what = format!("the field {name}");
+        self.decoder.column(T::column_mut(values), self.n, &what)
     }
 }
 
@@ -156,6 +202,29 @@ impl<'a> Decoder<'a> {
             .chunks_exact(3)
             .map(|c| Vector::new(c[0], c[1], c[2]))
             .collect())
+    }
+
+    /// `n` values of a particle field of the column's type, replacing its contents.
+    pub(super) fn column(
+        &mut self,
+        column: ColumnMut<'_>,
+        n: usize,
+        what: &str,
+    ) -> Result<(), CheckpointError> {
+        match column {
+            ColumnMut::U32(v) => *v = self.u32s(n, what)?,
+            ColumnMut::U16(v) => *v = self.u16s(n, what)?,
+            ColumnMut::Real(v) => *v = self.reals(n, what)?,
+            ColumnMut::Vector(v) => *v = self.vectors(n, what)?,
+            ColumnMut::Matrix(v) => {
+                *v = self
+                    .reals(n.saturating_mul(9), what)?
+                    .chunks_exact(9)
+                    .map(Matrix::from_cols_slice)
+                    .collect()
+            }
+        }
+        Ok(())
     }
 
     pub(super) fn u32s(&mut self, n: usize, what: &str) -> Result<Vec<u32>, CheckpointError> {

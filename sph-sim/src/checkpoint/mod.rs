@@ -9,30 +9,36 @@
 //! the file carries: a checkpoint is restored only into the scene it was written for (the end
 //! time may differ, to run on).
 //!
-//! Layout (version 1), integers and `Real`s little-endian:
+//! Layout (version 2), integers and `Real`s little-endian:
 //!
 //! ```text
 //! magic "SPHCKPT\0" | version u32 | bytes per Real u8 | payload length u64 | payload | FNV-1a u64
 //! payload: scene JSON | step u64 | time, dt, flow_dt | pressure iterations u64 | next frame u64
 //!          | n u64 | id u32 x n | material u16 x n | position, velocity, acceleration (3 x n)
 //!          | density, pressure, mass, rest density, viscosity (n each)
-//!          | scalar fields: count, (name, n values) | pressure solver: name, state
+//!          | extra fields: scalar, vector (3 x n), tensor (9 x n, by columns), each as
+//!            count, (name, values) | pressure solver: name, state
 //!          | viscosity solvers: count, (name, state) | stages: count, (name, state)
 //! state: count, (name, length u64, values); strings: length u64 + UTF-8
 //! ```
+//!
+//! The particle fields are written and read by walking the field list of [`FluidParticles`]
+//! (`for_each_built_in`, then each list of extra fields), so a field added there is saved
+//! with no edit here; the layout changes with it, and so must [`Checkpoint::FORMAT_VERSION`].
 
 mod encoding;
 
-use std::borrow::Cow;
 use std::path::Path;
 
 use serde_json::Value;
 use sph_kernels::math::Real;
-use sph_solvers::{FluidParticles, SavedState, ScalarField};
+use sph_solvers::{
+    ExtraField, ExtraValue, FieldVisitor, FieldVisitorMut, FluidParticles, SavedState,
+};
 use thiserror::Error;
 
 use crate::{Pipeline, Scene, World};
-use encoding::{Decoder, Encoder, REAL_BYTES, checksum};
+use encoding::{Decoder, Encoder, REAL_BYTES, ReadFields, WriteFields, checksum};
 
 /// A checkpoint that cannot be read or does not fit: names the file (or the origin of the
 /// bytes) and the reason.
@@ -124,7 +130,7 @@ impl Checkpoint {
     /// First bytes of every checkpoint file.
     pub const MAGIC: [u8; 8] = *b"SPHCKPT\0";
     /// Version of the layout written and read by this build.
-    pub const FORMAT_VERSION: u32 = 1;
+    pub const FORMAT_VERSION: u32 = 2;
     /// Name of the checkpoint file in an output folder.
     pub const FILE_NAME: &'static str = "checkpoint.bin";
 
@@ -195,27 +201,10 @@ impl Checkpoint {
         p.u64(self.next_frame);
         let f = &self.fluid;
         p.len(f.len());
-        f.id.iter().for_each(|&x| p.u32(x));
-        f.material
-            .iter()
-            .for_each(|&x| p.bytes.extend_from_slice(&x.to_le_bytes()));
-        p.vectors(&f.position);
-        p.vectors(&f.velocity);
-        p.vectors(&f.acceleration);
-        for field in [
-            &f.density,
-            &f.pressure,
-            &f.mass,
-            &f.rest_density,
-            &f.viscosity,
-        ] {
-            p.reals(field);
-        }
-        p.len(f.scalars.len());
-        for s in &f.scalars {
-            p.str(&s.name);
-            p.reals(&s.values);
-        }
+        let Ok(()) = f.for_each_built_in(&mut WriteFields(&mut p));
+        write_extras(&mut p, &f.scalars);
+        write_extras(&mut p, &f.vectors);
+        write_extras(&mut p, &f.tensors);
         let named = |p: &mut Encoder, (name, state): &(String, SavedState)| {
             p.str(name);
             p.len(state.entries().len());
@@ -310,27 +299,11 @@ impl Checkpoint {
         let last_pressure_iterations = d.u64("the pressure iterations")?;
         let next_frame = d.u64("the next frame")?;
         let n = d.len(4, "the particle count")?;
-        let mut fluid = FluidParticles {
-            id: d.u32s(n, "the particle ids")?,
-            material: d.u16s(n, "the materials")?,
-            position: d.vectors(n, "the positions")?,
-            velocity: d.vectors(n, "the velocities")?,
-            acceleration: d.vectors(n, "the accelerations")?,
-            density: d.reals(n, "the densities")?,
-            pressure: d.reals(n, "the pressures")?,
-            mass: d.reals(n, "the masses")?,
-            rest_density: d.reals(n, "the rest densities")?,
-            viscosity: d.reals(n, "the viscosities")?,
-            scalars: Vec::new(),
-        };
-        for _ in 0..d.len(8, "the scalar fields")? {
-            let name = d.string("a scalar field's name")?;
-            let values = d.reals(n, "a scalar field")?;
-            fluid.scalars.push(ScalarField {
-                name: Cow::Owned(name),
-                values,
-            });
-        }
+        let mut fluid = FluidParticles::default();
+        fluid.for_each_built_in_mut(&mut ReadFields { decoder: &mut d, n })?;
+        read_extras(&mut d, n, "scalar", &mut fluid.scalars)?;
+        read_extras(&mut d, n, "vector", &mut fluid.vectors)?;
+        read_extras(&mut d, n, "tensor", &mut fluid.tensors)?;
         let named =
             |d: &mut Decoder, what: &str| -> Result<(String, SavedState), CheckpointError> {
                 let name = d.string(what)?;
@@ -498,6 +471,34 @@ impl Checkpoint {
         world.next_stop = None;
         Ok(self.next_frame as usize)
     }
+}
+
+/// The extra fields of one type: count, then (name, values) each.
+fn write_extras<T: ExtraValue>(p: &mut Encoder, fields: &[ExtraField<T>]) {
+    p.len(fields.len());
+    for f in fields {
+        p.str(&f.name);
+        let Ok(()) = WriteFields(p).visit(&f.name, &f.values);
+    }
+}
+
+/// Reads what [`write_extras`] wrote for `n` particles into `fields`; `kind` names the type.
+fn read_extras<T: ExtraValue>(
+    d: &mut Decoder,
+    n: usize,
+    kind: &str,
+    fields: &mut Vec<ExtraField<T>>,
+) -> Result<(), CheckpointError> {
+    for _ in 0..d.len(8, &format!("the {kind} fields"))? {
+        let name = d.string(&format!("a {kind} field's name"))?;
+        let mut values = Vec::new();
+        ReadFields { decoder: d, n }.visit(&name, &mut values)?;
+        fields.push(ExtraField {
+            name: name.into(),
+            values,
+        });
+    }
+    Ok(())
 }
 
 /// The scene as JSON without its end time (a resumed run may go further).

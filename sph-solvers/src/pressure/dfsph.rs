@@ -4,7 +4,8 @@ use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector, consts::PI};
 
 use super::{
-    PressureSolver, SolveReport, boundary_force, check_finite, fit, gather, ghost_body_pressure,
+    PressureSolver, SolveReport, boundary_force, check_finite, fit, ghost_body_pressure,
+    reorder_state,
 };
 use crate::parallel::{CHUNK, deterministic_sum, fill_pairs};
 use crate::{FluidParticles, SavedState, SolverError, StateError, StepContext};
@@ -685,8 +686,8 @@ impl PressureSolver for Dfsph {
     }
 
     fn reorder(&mut self, perm: &[u32]) {
-        gather(&mut self.kappa, perm);
-        gather(&mut self.kappa_v, perm);
+        reorder_state(&mut self.kappa, perm);
+        reorder_state(&mut self.kappa_v, perm);
     }
 
     /// The two warm starts; everything else is recomputed in every step before it is read.

@@ -81,11 +81,11 @@ pub(crate) fn fit(v: &mut Vec<Real>, n: usize) {
     }
 }
 
-/// Gathers `v` by `perm` (see [`PressureSolver::reorder`]).
-pub(crate) fn gather(v: &mut Vec<Real>, perm: &[u32]) {
-    if v.len() == perm.len() {
-        *v = perm.iter().map(|&p| v[p as usize]).collect();
-    } else {
+/// Reorders per-particle solver state by `perm` (see [`PressureSolver::reorder`]) with the
+/// gather routine the particle fields use, [`sph_neighbors::apply_permutation`]. State of
+/// another length (none yet, before the first solve) is cleared; [`fit`] sizes it again.
+pub(crate) fn reorder_state(v: &mut Vec<Real>, perm: &[u32]) {
+    if sph_neighbors::apply_permutation(v, perm, &mut Vec::new()).is_err() {
         v.clear();
     }
 }
@@ -179,4 +179,22 @@ pub(crate) fn boundary_force(
         })
         .collect();
     parts.into_iter().fold(Vector::ZERO, |a, b| a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solver_state_follows_the_particles_or_is_cleared() {
+        let mut state = vec![10.0, 11.0, 12.0, 13.0];
+        reorder_state(&mut state, &[2, 0, 3, 1]);
+        assert_eq!(state, vec![12.0, 10.0, 13.0, 11.0]);
+        // No state yet (before the first solve), or state of another particle count.
+        let mut empty: Vec<Real> = Vec::new();
+        reorder_state(&mut empty, &[1, 0]);
+        assert!(empty.is_empty());
+        reorder_state(&mut state, &[1, 0]);
+        assert!(state.is_empty());
+    }
 }
