@@ -54,7 +54,9 @@ pub trait PressureSolver: Send {
     /// Largest time step the solver tolerates (WCSPH: acoustic CFL), given the particle radius.
     fn max_time_step(&self, particle_radius: Real) -> Option<Real>;
 
-    /// Reorders per-particle state: new index `k` takes old index `perm[k]`.
+    /// Reorders per-particle state: new index `k` takes old index `perm[k]`, the permutation
+    /// the particles' fields were just reordered by (gather with
+    /// [`sph_neighbors::apply_permutation`], as they are).
     fn reorder(&mut self, perm: &[u32]);
 
     /// The state the solver carries from one step into the next (warm starts), for a
