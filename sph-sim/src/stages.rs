@@ -260,13 +260,8 @@ impl Stage for NeighborSearch {
         if self.reorder_interval > 0 && (step - 1).is_multiple_of(self.reorder_interval as u64) {
             let perm = morton_permutation(&world.fluid.position, h);
             world
-                .fluid
-                .permute(&perm)
+                .reorder_fluid(&perm)
                 .map_err(solver_failed(step, world.time))?;
-            world.pressure.reorder(&perm);
-            for visc in &mut world.viscosity {
-                visc.reorder(&perm);
-            }
         }
         let periodicity = world.neighborhood.periodicity;
         match &mut self.fluid_grid {

@@ -4,7 +4,8 @@ use sph_boundary::{BoundaryParticles, MirrorWalls};
 use sph_kernels::KernelChoice;
 use sph_kernels::math::{Aabb, Real, Vector};
 use sph_solvers::{
-    FluidParticles, Neighborhood, PressureSolver, StepContext, TimeStepping, ViscositySolver,
+    FluidParticles, Neighborhood, PressureSolver, SolverError, StepContext, TimeStepping,
+    ViscositySolver,
 };
 
 /// Everything the stages of a [`crate::Pipeline`] read and write: particles, the step's
@@ -100,5 +101,23 @@ impl World {
     /// Support radius `h` (m).
     pub fn support_radius(&self) -> Real {
         self.neighborhood.support_radius
+    }
+
+    /// Reorders the fluid, every field of it (new index `k` takes old particle `perm[k]`), and
+    /// hands the same permutation to the pressure and viscosity solvers, so that their
+    /// per-particle state (warm starts) follows the particles. The `neighbors` stage calls it
+    /// with a Morton order.
+    ///
+    /// # Errors
+    ///
+    /// As [`FluidParticles::permute`]: `perm` is not a permutation of the particles, or a field
+    /// has the wrong length; nothing is changed then.
+    pub fn reorder_fluid(&mut self, perm: &[u32]) -> Result<(), SolverError> {
+        self.fluid.permute(perm)?;
+        self.pressure.reorder(perm);
+        for visc in &mut self.viscosity {
+            visc.reorder(perm);
+        }
+        Ok(())
     }
 }

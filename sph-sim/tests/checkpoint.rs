@@ -384,3 +384,41 @@ fn extra_vector_and_tensor_fields_are_saved_with_the_particles() {
         "restore is exact"
     );
 }
+
+#[test]
+fn reordering_the_world_moves_the_warm_starts_with_the_particles() {
+    let (scene, _) = checkpoint_bytes();
+    let mut sim = Simulation::new(&scene).expect("valid");
+    steps(&mut sim, 3);
+    let world = sim.world_mut();
+    let n = world.fluid.len() as u32;
+    let perm: Vec<u32> = (0..n).rev().collect();
+    let ids = world.fluid.id.clone();
+    let before = world.pressure.save_state();
+    world.reorder_fluid(&perm).expect("a permutation");
+    let after = world.pressure.save_state();
+    let moved: Vec<u32> = perm.iter().map(|&p| ids[p as usize]).collect();
+    assert_eq!(world.fluid.id, moved);
+    // DFSPH's two warm starts, one value per particle, follow the same order.
+    assert_eq!(before.entries().len(), 2);
+    for ((name, old), (_, new)) in before.entries().iter().zip(after.entries()) {
+        assert_eq!(old.len(), n as usize, "{name}");
+        assert!(
+            old.iter().any(|&x| x != 0.0),
+            "{name} is all zero: the test would not see it"
+        );
+        let expected: Vec<u64> = perm.iter().map(|&p| old[p as usize].to_bits()).collect();
+        let got: Vec<u64> = new.iter().map(|x| x.to_bits()).collect();
+        assert!(got == expected, "{name} did not follow the particles");
+    }
+    // Not a permutation (too short, or an entry twice): refused, and nothing moves.
+    let snapshot = world.fluid.clone();
+    let state = world.pressure.save_state();
+    let mut twice = perm.clone();
+    twice[0] = twice[1];
+    for bad in [&perm[1..], &twice[..]] {
+        assert!(world.reorder_fluid(bad).is_err());
+        assert_eq!(world.fluid, snapshot);
+        assert_eq!(world.pressure.save_state(), state);
+    }
+}
