@@ -61,6 +61,7 @@
 mod context;
 mod density;
 mod error;
+mod field;
 mod fluid;
 mod force;
 mod neighborhood;
@@ -74,7 +75,11 @@ mod viscosity;
 pub use context::{NeighborPair, StepContext};
 pub use density::compute_density;
 pub use error::SolverError;
-pub use fluid::{FluidParticles, ScalarField};
+pub use field::{
+    Column, ColumnMut, ExtraField, ExtraValue, FieldKey, FieldValue, FieldVisitor, FieldVisitorMut,
+    ScalarField, TensorField, VectorField,
+};
+pub use fluid::{FluidParticle, FluidParticles};
 pub use force::{ForceReport, NonPressureForce, apply_non_pressure_forces, force_time_step_bounds};
 pub use neighborhood::{Neighborhood, PairKernel};
 pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, WcsphParams};

@@ -175,11 +175,9 @@ pub(super) fn obstacles(
     }
     // Static for the whole run: sort once along a Morton curve for memory locality.
     let perm = sph_neighbors::morton_permutation(&boundary.position, h);
-    let gather = |v: &mut Vec<Vector>| *v = perm.iter().map(|&k| v[k as usize]).collect();
-    gather(&mut boundary.position);
-    gather(&mut boundary.normal);
-    gather(&mut boundary.velocity);
-    boundary.volume = perm.iter().map(|&k| boundary.volume[k as usize]).collect();
+    boundary
+        .permute(&perm)
+        .map_err(|e| c.caused("boundaries", "cannot sort the boundary particles", e))?;
     Ok(boundary)
 }
 

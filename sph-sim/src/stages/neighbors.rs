@@ -2,7 +2,7 @@
 
 use sph_neighbors::{CompactHashGrid, morton_permutation};
 
-use super::{Access, Field, Stage};
+use super::{Access, Field, Stage, solver_failed};
 use crate::{SimError, StepStats, World};
 
 /// Rebuilds the fluid grid and finds fluid-fluid neighbours, the mirror images of the fluid
@@ -46,11 +46,9 @@ impl Stage for NeighborSearch {
         let nerr = |source| SimError::Neighbors { step, source };
         if self.reorder_interval > 0 && (step - 1).is_multiple_of(self.reorder_interval as u64) {
             let perm = morton_permutation(&world.fluid.position, h);
-            world.fluid.permute(&perm);
-            world.pressure.reorder(&perm);
-            for force in &mut world.forces {
-                force.reorder(&perm);
-            }
+            world
+                .reorder_fluid(&perm)
+                .map_err(solver_failed(step, world.time))?;
         }
         let periodicity = world.neighborhood.periodicity;
         match &mut self.fluid_grid {
