@@ -1,0 +1,182 @@
+//! The frames of a run (`OUT/frames/frame_NNNNN.ply`) and their surfaces
+//! (`OUT/surface/frame_NNNNN.ply` or `.obj`).
+
+use std::path::{Path, PathBuf};
+
+use sph_io::{PlyData, read_ply};
+
+use crate::{MeshFormat, SurfaceError, SurfaceMesh, SurfaceSettings, reconstruct};
+
+/// One frame file of a run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FrameFile {
+    /// Its number (`frame_00012.ply` is 12).
+    pub index: usize,
+    /// Its path.
+    pub path: PathBuf,
+}
+
+/// Which fields of a frame go to the vertices.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum FieldSelection {
+    /// `speed` (from `vx vy vz`) and every floating-point property of the frame but the
+    /// position (`vx vy vz density pressure`, `viscosity`, `temperature`, ...); integer
+    /// properties (`id`, `material`) are categories and are left out.
+    #[default]
+    All,
+    /// These, in this order (`speed` or property names).
+    Only(Vec<String>),
+}
+
+/// The derived field `speed`, `|(vx, vy, vz)|`.
+pub const SPEED: &str = "speed";
+
+/// The number of a file named `frame_NNNNN.ply`.
+fn frame_number(name: &str) -> Option<usize> {
+    let digits = name.strip_prefix("frame_")?.strip_suffix(".ply")?;
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+/// The PLY frames of the run in `out` (`out/frames/frame_NNNNN.ply`), in frame order.
+///
+/// # Errors
+///
+/// [`SurfaceError::NoFrames`] when `out` is not a folder, or `out/frames` is missing or holds
+/// no PLY frame.
+pub fn list_frames(out: impl AsRef<Path>) -> Result<Vec<FrameFile>, SurfaceError> {
+    let out = out.as_ref();
+    let dir = out.join("frames");
+    let no_frames = |reason: String| SurfaceError::NoFrames {
+        path: dir.clone(),
+        reason,
+    };
+    if !out.is_dir() {
+        return Err(no_frames(format!(
+            "{} is not a folder (give the output folder of `sph run`)",
+            out.display()
+        )));
+    }
+    let entries = std::fs::read_dir(&dir).map_err(|e| {
+        no_frames(if e.kind() == std::io::ErrorKind::NotFound {
+            "the folder does not exist (was the run made with --no-frames?)".into()
+        } else {
+            format!("cannot list the folder: {e}")
+        })
+    })?;
+    let mut frames = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| no_frames(format!("cannot list the folder: {e}")))?;
+        if let Some(index) = entry.file_name().to_str().and_then(frame_number) {
+            frames.push(FrameFile {
+                index,
+                path: entry.path(),
+            });
+        }
+    }
+    if frames.is_empty() {
+        return Err(no_frames(
+            "the folder holds no frame_NNNNN.ply file (surfaces are made from PLY frames: \
+             run with --format ply or both)"
+                .into(),
+        ));
+    }
+    frames.sort_by_key(|f| f.index);
+    Ok(frames)
+}
+
+/// Where the surface of frame `index` of the run in `out` goes:
+/// `out/surface/frame_NNNNN.<ply|obj>`.
+pub fn surface_path(out: impl AsRef<Path>, index: usize, format: MeshFormat) -> PathBuf {
+    out.as_ref()
+        .join("surface")
+        .join(format!("frame_{index:05}.{}", format.extension()))
+}
+
+/// The surface of the PLY frame at `path`, with the fields of `selection` at its vertices
+/// and the frame's time.
+///
+/// # Errors
+///
+/// [`SurfaceError::Io`] when the frame cannot be read, [`SurfaceError::MissingField`] for a
+/// field (or a coordinate) the frame lacks, [`SurfaceError::BadParticles`] for an integer
+/// field asked for or a frame without particles, and the errors of [`reconstruct`].
+pub fn reconstruct_frame(
+    path: impl AsRef<Path>,
+    settings: &SurfaceSettings,
+    selection: &FieldSelection,
+) -> Result<SurfaceMesh, SurfaceError> {
+    let path = path.as_ref();
+    let origin = path.display().to_string();
+    let frame = read_ply(path)?;
+    let missing = |field: &str| SurfaceError::MissingField {
+        origin: origin.clone(),
+        field: field.to_string(),
+        available: available(&frame),
+    };
+    let positions = frame
+        .positions()
+        .ok_or_else(|| missing(["x", "y", "z"].into_iter().find(|c| frame.column(c).is_none()).unwrap_or("x")))?;
+    let names: Vec<String> = match selection {
+        FieldSelection::All => {
+            let mut names = Vec::new();
+            if frame.velocities().is_some() {
+                names.push(SPEED.to_string());
+            }
+            names.extend(
+                frame
+                    .properties
+                    .iter()
+                    .filter(|p| !p.ty.is_integer() && !["x", "y", "z"].contains(&p.name.as_str()))
+                    .map(|p| p.name.clone()),
+            );
+            names
+        }
+        FieldSelection::Only(names) => names.clone(),
+    };
+    let mut columns: Vec<(String, Vec<f64>)> = Vec::with_capacity(names.len());
+    for name in names {
+        let values = if name == SPEED && frame.column(SPEED).is_none() {
+            let velocities = frame.velocities().ok_or_else(|| missing(SPEED))?;
+            velocities
+                .iter()
+                .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                .collect()
+        } else {
+            match frame.property_type(&name) {
+                None => return Err(missing(&name)),
+                Some(ty) if ty.is_integer() => {
+                    return Err(SurfaceError::BadParticles {
+                        origin,
+                        reason: format!(
+                            "field `{name}` is an integer property ({}), a category or an id \
+                             that cannot be interpolated between particles",
+                            ty.name()
+                        ),
+                    });
+                }
+                Some(_) => frame.column(&name).map(<[f64]>::to_vec).ok_or_else(|| missing(&name))?,
+            }
+        };
+        columns.push((name, values));
+    }
+    let fields: Vec<(&str, &[f64])> = columns
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    let mut mesh = reconstruct(&origin, &positions, &fields, settings)?;
+    mesh.time = frame.time;
+    Ok(mesh)
+}
+
+/// The fields a frame offers, comma-separated, `speed` first where it can be derived.
+fn available(frame: &PlyData) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    if frame.velocities().is_some() && frame.column(SPEED).is_none() {
+        names.push(SPEED);
+    }
+    names.extend(frame.properties.iter().map(|p| p.name.as_str()));
+    names.join(", ")
+}
