@@ -15,6 +15,7 @@ mod render;
 mod report;
 mod resume;
 mod run;
+mod surface;
 
 use std::process::ExitCode;
 
@@ -62,6 +63,9 @@ enum Command {
     Render(render::RenderArgs),
     /// Draw stats.csv of a run to PNG line plots (OUT/plots).
     Plot(render::PlotArgs),
+    /// Reconstruct the liquid surface of a run's frames as meshes (OUT/surface), with the
+    /// particles' fields at the vertices.
+    Surface(surface::SurfaceArgs),
 }
 
 /// Pressure solvers selectable on the command line.
@@ -214,6 +218,10 @@ fn dispatch(cli: Cli) -> Result<ExitCode> {
         }
         Command::Plot(args) => {
             render::plot(&args)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Surface(args) => {
+            surface::surface(&args)?;
             Ok(ExitCode::SUCCESS)
         }
     }

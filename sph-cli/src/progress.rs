@@ -58,6 +58,8 @@ pub struct Progress {
     interrupt: Interrupt,
     /// Redraws `OUT/preview.png` at every frame (`sph run --preview`).
     pub preview: Option<crate::preview::Preview>,
+    /// Reconstructs the surface of every frame (`sph run --surface`).
+    pub surface: Option<crate::surface::LiveSurface>,
 }
 
 /// Progress bar positions are simulated microseconds.
@@ -94,6 +96,7 @@ impl Progress {
             last_time: 0.0,
             interrupt,
             preview: None,
+            surface: None,
         }
     }
 
@@ -179,6 +182,9 @@ impl Observer for Progress {
 
     fn on_frame(&mut self, sim: &Simulation, frame: usize) -> Result<(), SimError> {
         self.recorder.on_frame(sim, frame)?;
+        if let Some(surface) = &self.surface {
+            surface.update(frame)?;
+        }
         match &mut self.preview {
             Some(preview) => preview.update(sim),
             None => Ok(()),

@@ -85,6 +85,7 @@ pub fn resume(args: &ResumeArgs) -> Result<RunEnd> {
     let write_frames = !args.no_frames;
     if write_frames {
         remove_old_frames(out, sim.next_frame())?;
+        sph_surface::remove_surfaces(out, sim.next_frame())?;
     }
     let every = args.checkpoint_every.map(|n| n as usize);
     let recorder = Recorder::resume(out, &sim, write_frames)?.checkpoint_every(every);
@@ -107,6 +108,7 @@ pub fn resume(args: &ResumeArgs) -> Result<RunEnd> {
         verbose: args.verbose,
         checkpoints: every.is_some(),
         preview: false,
+        surface: false,
         wall,
     };
     execute(&mut sim, recorder, interrupt, &shown)

@@ -49,6 +49,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub preview: bool,
 
+    /// Reconstruct the liquid surface of each frame as it is written, into
+    /// OUT/surface/frame_00000.ply and so on (as `sph surface OUT` does; needs PLY frames).
+    #[arg(long, conflicts_with = "no_frames")]
+    pub surface: bool,
+
     /// Frame format: ply (frames/frame_00000.ply), vtk (frames/frame_00000.vtu and the
     /// ParaView series frames.pvd) or both.
     #[arg(
@@ -116,6 +121,9 @@ pub enum RunEnd {
 /// Runs `sph run`.
 pub fn run(args: &RunArgs) -> Result<RunEnd> {
     let wall = Instant::now();
+    if args.surface && !sph_sim::FrameFormat::from(args.format).ply() {
+        anyhow::bail!("--surface reconstructs the PLY frames: use --format ply or both");
+    }
     let Loaded { mut scene, origin } = load::scene(args.scene.as_deref())?;
     if let Some(t) = args.end_time {
         scene.end_time = crate::to_real(t);
@@ -138,6 +146,7 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
     let write_frames = !args.no_frames;
     // A folder that passed the check holds an earlier run only with --overwrite.
     let removed = output::remove_old_frames(&out, 0)?;
+    sph_surface::remove_surfaces(&out, 0)?;
     let every = args.checkpoint_every.map(|n| n as usize);
     let recorder = Recorder::create(&out, &sim, write_frames)?
         .with_frame_format(args.format.into())?
@@ -170,6 +179,7 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
         verbose: args.verbose,
         checkpoints: every.is_some(),
         preview: args.preview,
+        surface: args.surface,
         wall,
     };
     execute(&mut sim, recorder, interrupt, &shown)
@@ -185,6 +195,8 @@ pub(crate) struct Shown<'a> {
     pub checkpoints: bool,
     /// Redraw `OUT/preview.png` at every frame.
     pub preview: bool,
+    /// Reconstruct the surface of every frame into `OUT/surface`.
+    pub surface: bool,
     /// When the command started.
     pub wall: Instant,
 }
@@ -210,6 +222,9 @@ pub(crate) fn execute(
     let display = Display::choose(shown.quiet);
     let mut progress = Progress::new(recorder, crate::real(end_time), display, interrupt);
     progress.preview = shown.preview.then(|| crate::preview::Preview::new(out));
+    if shown.surface {
+        progress.surface = Some(crate::surface::LiveSurface::new(out, sim)?);
+    }
     let result = sim.run(end_time, &mut progress);
     progress.clear();
     let frames = progress.recorder.frames_written();

@@ -31,9 +31,12 @@ pub enum FieldSelection {
 /// The derived field `speed`, `|(vx, vy, vz)|`.
 pub const SPEED: &str = "speed";
 
-/// The number of a file named `frame_NNNNN.ply`.
-fn frame_number(name: &str) -> Option<usize> {
-    let digits = name.strip_prefix("frame_")?.strip_suffix(".ply")?;
+/// The number of a file named `frame_NNNNN.<extension>`.
+fn frame_number(name: &str, extension: &str) -> Option<usize> {
+    let digits = name
+        .strip_prefix("frame_")?
+        .strip_suffix(extension)?
+        .strip_suffix('.')?;
     if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
@@ -69,7 +72,11 @@ pub fn list_frames(out: impl AsRef<Path>) -> Result<Vec<FrameFile>, SurfaceError
     let mut frames = Vec::new();
     for entry in entries {
         let entry = entry.map_err(|e| no_frames(format!("cannot list the folder: {e}")))?;
-        if let Some(index) = entry.file_name().to_str().and_then(frame_number) {
+        if let Some(index) = entry
+            .file_name()
+            .to_str()
+            .and_then(|name| frame_number(name, "ply"))
+        {
             frames.push(FrameFile {
                 index,
                 path: entry.path(),
@@ -85,6 +92,64 @@ pub fn list_frames(out: impl AsRef<Path>) -> Result<Vec<FrameFile>, SurfaceError
     }
     frames.sort_by_key(|f| f.index);
     Ok(frames)
+}
+
+/// The frame numbered `index` of `frames` (the list of the run in `out`).
+///
+/// # Errors
+///
+/// [`SurfaceError::FrameNotFound`] naming the frames present.
+pub fn find_frame(
+    out: impl AsRef<Path>,
+    frames: &[FrameFile],
+    index: usize,
+) -> Result<&FrameFile, SurfaceError> {
+    frames
+        .iter()
+        .find(|f| f.index == index)
+        .ok_or_else(|| SurfaceError::FrameNotFound {
+            path: out.as_ref().join("frames"),
+            index,
+            first: frames.first().map_or(0, |f| f.index),
+            last: frames.last().map_or(0, |f| f.index),
+        })
+}
+
+/// Removes the surfaces numbered `first` or later (`out/surface/frame_NNNNN.ply` and
+/// `.obj`), those of an earlier run in the same folder; returns how many.
+///
+/// # Errors
+///
+/// [`SurfaceError::Io`] naming the file or folder that could not be listed or removed.
+pub fn remove_surfaces(out: impl AsRef<Path>, first: usize) -> Result<usize, SurfaceError> {
+    let dir = out.as_ref().join("surface");
+    let io = |path: &Path, action, error| {
+        SurfaceError::Io(sph_io::IoError::Io {
+            path: path.to_path_buf(),
+            action,
+            error,
+        })
+    };
+    let entries = match std::fs::read_dir(&dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(io(&dir, "list the folder", e)),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry.map_err(|e| io(&dir, "list the folder", e))?;
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let number = [MeshFormat::Ply, MeshFormat::Obj]
+            .iter()
+            .find_map(|f| frame_number(name, f.extension()));
+        if number.is_some_and(|k| k >= first) {
+            let path = entry.path();
+            std::fs::remove_file(&path).map_err(|e| io(&path, "remove the surface", e))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
 }
 
 /// Where the surface of frame `index` of the run in `out` goes:
@@ -116,9 +181,14 @@ pub fn reconstruct_frame(
         field: field.to_string(),
         available: available(&frame),
     };
-    let positions = frame
-        .positions()
-        .ok_or_else(|| missing(["x", "y", "z"].into_iter().find(|c| frame.column(c).is_none()).unwrap_or("x")))?;
+    let positions = frame.positions().ok_or_else(|| {
+        missing(
+            ["x", "y", "z"]
+                .into_iter()
+                .find(|c| frame.column(c).is_none())
+                .unwrap_or("x"),
+        )
+    })?;
     let names: Vec<String> = match selection {
         FieldSelection::All => {
             let mut names = Vec::new();
@@ -157,7 +227,10 @@ pub fn reconstruct_frame(
                         ),
                     });
                 }
-                Some(_) => frame.column(&name).map(<[f64]>::to_vec).ok_or_else(|| missing(&name))?,
+                Some(_) => frame
+                    .column(&name)
+                    .map(<[f64]>::to_vec)
+                    .ok_or_else(|| missing(&name))?,
             }
         };
         columns.push((name, values));

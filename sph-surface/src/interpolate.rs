@@ -60,13 +60,14 @@ pub fn interpolate_fields(
         fields,
         lists: &lists,
     };
-    let per_vertex = kernel
-        .visit(support_radius as Real, visitor)
-        .map_err(|e| SurfaceError::BadSetting {
-            origin: origin.to_string(),
-            setting: "support radius",
-            reason: e.to_string(),
-        })?;
+    let per_vertex =
+        kernel
+            .visit(support_radius as Real, visitor)
+            .map_err(|e| SurfaceError::BadSetting {
+                origin: origin.to_string(),
+                setting: "support radius",
+                reason: e.to_string(),
+            })?;
     // Transposed: one vector per field.
     let mut out = vec![Vec::with_capacity(vertices.len()); fields.len()];
     for values in per_vertex {
@@ -131,7 +132,9 @@ impl PerVertex<'_> {
                 }
             }
         }
-        let inverse = (neighbours.len() >= 4).then(|| inverse_if_spread(&cov)).flatten();
+        let inverse = (neighbours.len() >= 4)
+            .then(|| inverse_if_spread(&cov))
+            .flatten();
         self.fields
             .iter()
             .map(|f| {

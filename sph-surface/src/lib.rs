@@ -38,7 +38,10 @@ mod reconstruct;
 mod settings;
 
 pub use error::SurfaceError;
-pub use frames::{FieldSelection, FrameFile, list_frames, reconstruct_frame, surface_path};
+pub use frames::{
+    FieldSelection, FrameFile, SPEED, find_frame, list_frames, reconstruct_frame, remove_surfaces,
+    surface_path,
+};
 pub use interpolate::interpolate_fields;
 pub use mesh::{SurfaceMesh, VertexField};
 pub use mesh_file::{MeshFormat, write_mesh};

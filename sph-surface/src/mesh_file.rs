@@ -66,10 +66,15 @@ fn check(path: &Path, mesh: &SurfaceMesh, format: MeshFormat) -> Result<(), Surf
     };
     let n = mesh.vertices.len();
     if n > i32::MAX as usize {
-        return Err(bad(format!("{n} vertices are more than a PLY int index holds")));
+        return Err(bad(format!(
+            "{n} vertices are more than a PLY int index holds"
+        )));
     }
     if mesh.normals.len() != n {
-        return Err(bad(format!("{} normals for {n} vertices", mesh.normals.len())));
+        return Err(bad(format!(
+            "{} normals for {n} vertices",
+            mesh.normals.len()
+        )));
     }
     if let Some(t) = mesh.triangles.iter().flatten().find(|&&i| i >= n) {
         return Err(bad(format!("a triangle refers to vertex {t} of {n}")));
@@ -104,7 +109,11 @@ fn write_ply(out: &mut dyn Write, mesh: &SurfaceMesh) -> std::io::Result<()> {
         header.push_str(&format!("comment time {t:e}\n"));
     }
     header.push_str(&format!("element vertex {}\n", mesh.vertices.len()));
-    for name in GEOMETRY.iter().copied().chain(mesh.fields.iter().map(|f| f.name.as_str())) {
+    for name in GEOMETRY
+        .iter()
+        .copied()
+        .chain(mesh.fields.iter().map(|f| f.name.as_str()))
+    {
         header.push_str(&format!("property float {name}\n"));
     }
     header.push_str(&format!("element face {}\n", mesh.triangles.len()));
@@ -129,7 +138,10 @@ fn write_ply(out: &mut dyn Write, mesh: &SurfaceMesh) -> std::io::Result<()> {
 }
 
 fn write_obj(out: &mut dyn Write, mesh: &SurfaceMesh) -> std::io::Result<()> {
-    writeln!(out, "# liquid surface reconstructed by sph-surface (splashsurf_lib)")?;
+    writeln!(
+        out,
+        "# liquid surface reconstructed by sph-surface (splashsurf_lib)"
+    )?;
     if let Some(t) = mesh.time {
         writeln!(out, "# time {t:e}")?;
     }

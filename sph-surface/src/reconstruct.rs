@@ -60,10 +60,12 @@ pub fn reconstruct(
         .iter()
         .map(|p| Vector3::new(p[0], p[1], p[2]))
         .collect();
-    let surface = splashsurf_lib::reconstruct_surface::<i64, f64>(&points, &parameters)
-        .map_err(|e| SurfaceError::Reconstruction {
-            origin: origin.to_string(),
-            source: Box::new(e),
+    let surface =
+        splashsurf_lib::reconstruct_surface::<i64, f64>(&points, &parameters).map_err(|e| {
+            SurfaceError::Reconstruction {
+                origin: origin.to_string(),
+                source: Box::new(e),
+            }
         })?;
     let mut mesh = surface.mesh;
     if settings.smoothing_iterations > 0 {

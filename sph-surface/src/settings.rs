@@ -105,9 +105,12 @@ impl SurfaceSettings {
             )
         };
         let origin = path.display().to_string();
-        check(&origin, "particle_radius", scene.particle_radius > 0.0, || {
-            format!("must be positive and finite, got {}", scene.particle_radius)
-        })?;
+        check(
+            &origin,
+            "particle_radius",
+            scene.particle_radius > 0.0,
+            || format!("must be positive and finite, got {}", scene.particle_radius),
+        )?;
         check(&origin, "support_ratio", scene.support_ratio > 0.0, || {
             format!("must be positive and finite, got {}", scene.support_ratio)
         })?;

@@ -27,7 +27,8 @@ fn surface_with_threads(threads: usize, particles: &[[f64; 3]], speed: &[f64]) -
         .build()
         .unwrap();
     let settings = SurfaceSettings::new(R, 4.0 * R);
-    pool.install(|| reconstruct("slab", particles, &[("speed", speed)], &settings)).unwrap()
+    pool.install(|| reconstruct("slab", particles, &[("speed", speed)], &settings))
+        .unwrap()
 }
 
 #[test]
@@ -36,10 +37,17 @@ fn surfaces_do_not_depend_on_the_thread_count() {
     let speed: Vec<f64> = particles.iter().map(|p| p[0] * p[2] + p[1]).collect();
     let one = surface_with_threads(1, &particles, &speed);
     assert!(one.is_closed());
-    assert!(one.triangles.len() > 10_000, "{} triangles", one.triangles.len());
+    assert!(
+        one.triangles.len() > 10_000,
+        "{} triangles",
+        one.triangles.len()
+    );
     for threads in [2, 3, 4] {
         let many = surface_with_threads(threads, &particles, &speed);
         assert_eq!(one.vertices.len(), many.vertices.len(), "{threads} threads");
-        assert!(one == many, "the surface with {threads} threads differs from one thread's");
+        assert!(
+            one == many,
+            "the surface with {threads} threads differs from one thread's"
+        );
     }
 }

@@ -35,7 +35,10 @@ fn write_block_frame(dir: &Path, k: usize) {
         }
     }
     let n = position.len();
-    let velocity: Vec<Vector> = position.iter().map(|p| Vector::new(0.0, -p.y, 0.0)).collect();
+    let velocity: Vec<Vector> = position
+        .iter()
+        .map(|p| Vector::new(0.0, -p.y, 0.0))
+        .collect();
     let density = vec![1000.0 as Real; n];
     let pressure = vec![0.0 as Real; n];
     let id: Vec<u32> = (0..n as u32).collect();
@@ -84,7 +87,15 @@ fn a_frame_gives_a_surface_with_its_fields_and_time() -> Result<(), SurfaceError
     // speed first, then the float properties; not id or material.
     assert_eq!(
         names,
-        ["speed", "vx", "vy", "vz", "density", "pressure", "temperature"]
+        [
+            "speed",
+            "vx",
+            "vy",
+            "vz",
+            "density",
+            "pressure",
+            "temperature"
+        ]
     );
     // speed = |vy| = y, linear in the block; temperature linear in x.
     let speed = mesh.field("speed").unwrap();
@@ -92,7 +103,11 @@ fn a_frame_gives_a_surface_with_its_fields_and_time() -> Result<(), SurfaceError
     // Frames store single precision: positions are off by up to 1e-8 m, 1e-5 K of
     // temperature at 1000 K/m.
     for (k, v) in mesh.vertices.iter().enumerate() {
-        assert!((temperature[k] - (300.0 + 1000.0 * v[0])).abs() < 1e-4, "{v:?}: {}", temperature[k]);
+        assert!(
+            (temperature[k] - (300.0 + 1000.0 * v[0])).abs() < 1e-4,
+            "{v:?}: {}",
+            temperature[k]
+        );
         // speed is |y|, linear where y > 0, which is all but a sliver under the block.
         if v[1] > 2.0 * R {
             assert!((speed[k] - v[1]).abs() < 1e-6, "{v:?}: {}", speed[k]);
@@ -126,9 +141,18 @@ fn a_frame_gives_a_surface_with_its_fields_and_time() -> Result<(), SurfaceError
     let obj = surface_path(&dir, 3, MeshFormat::Obj);
     write_mesh(&obj, &mesh, MeshFormat::Obj)?;
     let text = std::fs::read_to_string(&obj).unwrap();
-    assert_eq!(text.lines().filter(|l| l.starts_with("v ")).count(), mesh.vertices.len());
-    assert_eq!(text.lines().filter(|l| l.starts_with("vn ")).count(), mesh.vertices.len());
-    assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), mesh.triangles.len());
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("v ")).count(),
+        mesh.vertices.len()
+    );
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("vn ")).count(),
+        mesh.vertices.len()
+    );
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("f ")).count(),
+        mesh.triangles.len()
+    );
     std::fs::remove_dir_all(&dir).unwrap();
     Ok(())
 }
@@ -138,17 +162,26 @@ fn missing_and_bad_inputs_are_named() {
     let dir = temp_run("errors");
     // No scene.json.
     let e = SurfaceSettings::from_run(&dir).unwrap_err().to_string();
-    assert!(e.contains("scene.json") && e.contains("does not exist"), "{e}");
+    assert!(
+        e.contains("scene.json") && e.contains("does not exist"),
+        "{e}"
+    );
     // A scene without a particle radius.
     write_scene(&dir, r#"{"name": "x"}"#);
     let e = SurfaceSettings::from_run(&dir).unwrap_err().to_string();
-    assert!(e.contains("scene.json") && e.contains("particle_radius"), "{e}");
+    assert!(
+        e.contains("scene.json") && e.contains("particle_radius"),
+        "{e}"
+    );
     write_scene(&dir, r#"{"particle_radius": -0.01}"#);
     let e = SurfaceSettings::from_run(&dir).unwrap_err().to_string();
     assert!(e.contains("`particle_radius` must be positive"), "{e}");
     // No frames.
     let e = list_frames(&dir).unwrap_err().to_string();
-    assert!(e.contains("frames") && e.contains("no frame_NNNNN.ply"), "{e}");
+    assert!(
+        e.contains("frames") && e.contains("no frame_NNNNN.ply"),
+        "{e}"
+    );
     let e = list_frames(dir.join("nowhere")).unwrap_err().to_string();
     assert!(e.contains("is not a folder"), "{e}");
 
@@ -161,7 +194,9 @@ fn missing_and_bad_inputs_are_named() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("frame_00000.ply") && e.contains("no field `viscosity`") && e.contains("temperature"),
+        e.contains("frame_00000.ply")
+            && e.contains("no field `viscosity`")
+            && e.contains("temperature"),
         "{e}"
     );
     let e = reconstruct_frame(&frame, &settings, &only("material"))
@@ -170,10 +205,34 @@ fn missing_and_bad_inputs_are_named() {
     assert!(e.contains("`material` is an integer property"), "{e}");
     // Settings out of range.
     for (bad, name) in [
-        (SurfaceSettings { iso_threshold: 1.5, ..settings }, "iso-threshold"),
-        (SurfaceSettings { cube_size: 0.0, ..settings }, "cube-size"),
-        (SurfaceSettings { support_radius: 0.5 * R, ..settings }, "support radius"),
-        (SurfaceSettings { smoothing_iterations: 5000, ..settings }, "smoothing"),
+        (
+            SurfaceSettings {
+                iso_threshold: 1.5,
+                ..settings
+            },
+            "iso-threshold",
+        ),
+        (
+            SurfaceSettings {
+                cube_size: 0.0,
+                ..settings
+            },
+            "cube-size",
+        ),
+        (
+            SurfaceSettings {
+                support_radius: 0.5 * R,
+                ..settings
+            },
+            "support radius",
+        ),
+        (
+            SurfaceSettings {
+                smoothing_iterations: 5000,
+                ..settings
+            },
+            "smoothing",
+        ),
     ] {
         let e = reconstruct_frame(&frame, &bad, &FieldSelection::All)
             .unwrap_err()
@@ -185,7 +244,10 @@ fn missing_and_bad_inputs_are_named() {
     let e = reconstruct_frame(&frame, &settings, &FieldSelection::All)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("frame_00000.ply") && e.contains("invalid PLY"), "{e}");
+    assert!(
+        e.contains("frame_00000.ply") && e.contains("invalid PLY"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -37,17 +37,27 @@ fn equivalent_radius(particles: usize) -> f64 {
 fn ball_gives_a_closed_sphere_of_its_volume() -> Result<(), SurfaceError> {
     let centre = [0.1, -0.2, 0.3];
     let particles = ball(centre, 20.0 * R);
-    assert!(particles.len() > 3000 && particles.len() < 6000, "{}", particles.len());
+    assert!(
+        particles.len() > 3000 && particles.len() < 6000,
+        "{}",
+        particles.len()
+    );
     let settings = SurfaceSettings::new(R, 4.0 * R);
     let mesh = reconstruct("ball", &particles, &[], &settings)?;
-    assert!(mesh.triangles.len() > 1000, "{} triangles", mesh.triangles.len());
+    assert!(
+        mesh.triangles.len() > 1000,
+        "{} triangles",
+        mesh.triangles.len()
+    );
     assert!(mesh.is_closed(), "the surface has open or doubled edges");
 
     let radius = equivalent_radius(particles.len());
     let distances: Vec<f64> = mesh.vertices.iter().map(|&v| distance(v, centre)).collect();
     let (min, max) = distances
         .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| {
+            (lo.min(d), hi.max(d))
+        });
     println!(
         "{} particles, {} vertices at {min:.5} to {max:.5} m from the centre; sphere radius {radius:.5} m",
         particles.len(),
@@ -55,15 +65,24 @@ fn ball_gives_a_closed_sphere_of_its_volume() -> Result<(), SurfaceError> {
     );
     // Every vertex within one particle radius of the sphere.
     for (v, d) in mesh.vertices.iter().zip(&distances) {
-        assert!((d - radius).abs() < R, "vertex {v:?} at {d} m, sphere {radius} m");
+        assert!(
+            (d - radius).abs() < R,
+            "vertex {v:?} at {d} m, sphere {radius} m"
+        );
     }
 
     // The volume by the divergence theorem within 5% of the sphere's, and positive: the
     // triangles face outwards.
     let volume = mesh.enclosed_volume();
     let sphere = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
-    println!("enclosed volume {volume:.4e} m^3, sphere {sphere:.4e} m^3 ({:+.2}%)", 100.0 * (volume / sphere - 1.0));
-    assert!((volume / sphere - 1.0).abs() < 0.05, "volume {volume}, sphere {sphere}");
+    println!(
+        "enclosed volume {volume:.4e} m^3, sphere {sphere:.4e} m^3 ({:+.2}%)",
+        100.0 * (volume / sphere - 1.0)
+    );
+    assert!(
+        (volume / sphere - 1.0).abs() < 0.05,
+        "volume {volume}, sphere {sphere}"
+    );
 
     // Normals point outwards: every one away from the centre, and on average within a few
     // degrees of the radial direction (the lattice ball's surface is terraced, so single
@@ -96,7 +115,12 @@ fn linear_fields_are_reproduced_at_the_vertices() -> Result<(), SurfaceError> {
         ("mixed", mixed.as_slice()),
         ("constant", constant.as_slice()),
     ];
-    let mesh = reconstruct("ball", &particles, &fields, &SurfaceSettings::new(R, 4.0 * R))?;
+    let mesh = reconstruct(
+        "ball",
+        &particles,
+        &fields,
+        &SurfaceSettings::new(R, 4.0 * R),
+    )?;
     assert_eq!(mesh.fields.len(), 3);
     let t = mesh.field("temperature").unwrap();
     let m = mesh.field("mixed").unwrap();
@@ -107,7 +131,10 @@ fn linear_fields_are_reproduced_at_the_vertices() -> Result<(), SurfaceError> {
         worst[1] = worst[1].max((m[k] - (1.0 - 3.0 * v[0] + 2.0 * v[1] + 7.0 * v[2])).abs());
         worst[2] = worst[2].max((c[k] - 4.5).abs());
     }
-    println!("largest errors: temperature {:.2e}, mixed {:.2e}, constant {:.2e}", worst[0], worst[1], worst[2]);
+    println!(
+        "largest errors: temperature {:.2e}, mixed {:.2e}, constant {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
     // Exact up to round-off: the fit is linear.
     assert!(worst[0] < 1e-9, "temperature off by {}", worst[0]);
     assert!(worst[1] < 1e-9, "mixed off by {}", worst[1]);
