@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use sph_render::{Axis, Field, Projection, RenderSettings, RunOutput};
+use sph_render::{Axis, Field, MeshView, Projection, RenderSettings, RunOutput, render_mesh};
 
 /// The axis a view looks down.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -45,6 +45,11 @@ pub struct RenderArgs {
     /// Draw one contact sheet of several frames, evenly spread over the run, with their times.
     #[arg(long)]
     pub sheet: bool,
+
+    /// Draw the liquid surface instead of the particles (reconstructed as `sph surface` does,
+    /// coloured by the field interpolated to it), into OUT/render/surface by default.
+    #[arg(long, conflicts_with = "sheet")]
+    pub surface: bool,
 
     /// Frames on the contact sheet.
     #[arg(long, value_name = "N", default_value_t = 6, requires = "sheet",
@@ -142,12 +147,17 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         (Some(k), _) => vec![run.frame(k)?],
         (None, every) => run.every(every.unwrap_or(1) as usize),
     };
-    let dir = args
-        .output
-        .clone()
-        .unwrap_or_else(|| args.out.join("render"));
-    let written = sph_render::render_frames(&run, &frames, &settings, &dir)
-        .with_context(|| format!("cannot draw the frames of {}", args.out.display()))?;
+    let default_dir = match args.surface {
+        true => args.out.join("render").join("surface"),
+        false => args.out.join("render"),
+    };
+    let dir = args.output.clone().unwrap_or(default_dir);
+    let written = if args.surface {
+        render_surfaces(&run, &frames, &settings, &dir)
+    } else {
+        sph_render::render_frames(&run, &frames, &settings, &dir).map_err(Into::into)
+    }
+    .with_context(|| format!("cannot draw the frames of {}", args.out.display()))?;
     match written.as_slice() {
         [one] => println!("Wrote {} (coloured by {})", one.display(), args.color),
         [first, .., last] => println!(
@@ -161,6 +171,29 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         [] => {}
     }
     Ok(())
+}
+
+/// `sph render --surface`: each frame's surface, coloured by the field interpolated from the
+/// particles to its vertices.
+fn render_surfaces(
+    run: &RunOutput,
+    frames: &[&sph_render::FrameFile],
+    settings: &RenderSettings,
+    dir: &std::path::Path,
+) -> Result<Vec<PathBuf>> {
+    let surface = sph_surface::SurfaceSettings::from_run(run.dir())?;
+    sph_render::render_frames_with(run, frames, settings, dir, |frame, style, _, caption| {
+        let origin = frame.path.display().to_string();
+        let fields = [("value", frame.values.as_slice())];
+        let mesh = sph_surface::reconstruct(&origin, &frame.positions, &fields, &surface)?;
+        let view = MeshView {
+            vertices: &mesh.vertices,
+            normals: &mesh.normals,
+            values: &mesh.fields[0].values,
+            triangles: &mesh.triangles,
+        };
+        Ok(render_mesh(&view, style, caption))
+    })
 }
 
 fn name(path: &std::path::Path) -> String {

@@ -143,6 +143,36 @@ fn run_with_surface_and_sph_surface_write_the_same_meshes() {
     let text = std::fs::read_to_string(out.join("surface/frame_00002.obj")).unwrap();
     assert!(text.lines().filter(|l| l.starts_with("f ")).count() > 1000);
 
+    // `sph render --surface` draws the surface of a frame; the picture is not that of the
+    // particles.
+    let drawn = sph(
+        &dir,
+        &[
+            "render",
+            arg(&out),
+            "--surface",
+            "--frame",
+            "1",
+            "--color",
+            "pressure",
+        ],
+    );
+    assert_success(&drawn);
+    let surface_png = out.join("render/surface/frame_00001.png");
+    assert!(
+        stdout(&drawn).contains(&format!("Wrote {}", surface_png.display())),
+        "{}",
+        stdout(&drawn)
+    );
+    let surface_png = std::fs::read(&surface_png).unwrap();
+    assert_eq!(&surface_png[..8], b"\x89PNG\r\n\x1a\n");
+    assert_success(&sph(
+        &dir,
+        &["render", arg(&out), "--frame", "1", "--color", "pressure"],
+    ));
+    let particles_png = std::fs::read(out.join("render/frame_00001.png")).unwrap();
+    assert!(surface_png != particles_png);
+
     // A new run into the folder removes the surfaces of the earlier one.
     let rerun = sph(
         &dir,

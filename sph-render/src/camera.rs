@@ -229,6 +229,12 @@ impl Camera {
         })
     }
 
+    /// The world direction of `v` given in screen coordinates (right, up, towards the
+    /// viewer), for lights fixed to the screen.
+    pub fn screen_to_world(&self, v: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|i| v[0] * self.right[i] + v[1] * self.up[i] + v[2] * self.toward[i])
+    }
+
     /// The direction towards the viewer (unit vector), for shading.
     pub fn toward_viewer(&self) -> [f64; 3] {
         self.toward

@@ -32,6 +32,7 @@ mod color;
 mod error;
 mod field;
 mod image;
+mod mesh_picture;
 mod picture;
 mod plot;
 mod run;
@@ -44,6 +45,7 @@ pub use color::{ColorScale, NAN_COLOR, category, continuous, finite_range};
 pub use error::RenderError;
 pub use field::Field;
 pub use image::{GLYPH_SIZE, Image, Rgb, format_number, text_width};
+pub use mesh_picture::{MeshView, draw_mesh, render_mesh};
 pub use picture::{
     BACKGROUND, BAR_PANEL, CAPTION, MAX_SIZE, MIN_SIZE, Particles, Style, TEXT, check_size,
     draw_caption_and_bar, draw_color_bar, draw_particles, render_frame, shaded, sphere_shade,
@@ -55,6 +57,7 @@ pub use plot::{
 pub use run::{FrameFile, LoadedFrame, MaterialInfo, RunOutput, SceneInfo};
 pub use sequence::{
     MIN_SHEET_SIZE, RenderSettings, check_range, render_contact_sheet, render_frames,
+    render_frames_with,
 };
 pub use sheet::{grid, render_sheet};
 pub use stats_plots::plot_stats;

@@ -20,9 +20,9 @@ pub const MIN_SIZE: (u32, u32) = (BAR_PANEL + 96, CAPTION + 80);
 pub const MAX_SIZE: u32 = 8192;
 
 /// Light direction (towards the light) in screen coordinates: right, up, towards the viewer.
-const LIGHT: [f64; 3] = [-0.40, 0.50, 0.768_114_574_786_860_8];
-const AMBIENT: f64 = 0.30;
-const DIFFUSE: f64 = 0.70;
+pub(crate) const LIGHT: [f64; 3] = [-0.40, 0.50, 0.768_114_574_786_860_8];
+pub(crate) const AMBIENT: f64 = 0.30;
+pub(crate) const DIFFUSE: f64 = 0.70;
 
 /// The particles of one frame as the renderer takes them: positions and one value per
 /// particle, both cheap to provide from a PLY frame and from a running simulation.

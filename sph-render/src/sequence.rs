@@ -7,6 +7,7 @@ use crate::RenderError;
 use crate::camera::{Bounds, Projection};
 use crate::color::{ColorScale, finite_range};
 use crate::field::Field;
+use crate::image::Image;
 use crate::picture::{MIN_SIZE, Particles, Style, check_size, render_frame, time_label};
 use crate::run::{FrameFile, LoadedFrame, RunOutput};
 use crate::sheet::render_sheet;
@@ -118,17 +119,43 @@ pub fn render_frames(
     settings: &RenderSettings,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, RenderError> {
+    render_frames_with(
+        run,
+        frames,
+        settings,
+        dir,
+        |loaded, style, radius, caption| {
+            Ok(render_frame(&particles(loaded, radius), style, caption))
+        },
+    )
+}
+
+/// As [`render_frames`], with each picture drawn by `draw` from the frame (its positions and
+/// the field's values), the shared style, the particle radius and the caption: the particles
+/// of a frame can be drawn otherwise, as the surface around them for example.
+///
+/// # Errors
+///
+/// Those of [`render_frames`], and those of `draw`.
+pub fn render_frames_with<E, F>(
+    run: &RunOutput,
+    frames: &[&FrameFile],
+    settings: &RenderSettings,
+    dir: &Path,
+    mut draw: F,
+) -> Result<Vec<PathBuf>, E>
+where
+    E: From<RenderError>,
+    F: FnMut(&LoadedFrame, &Style, f64, &str) -> Result<Image, E>,
+{
     validate(settings, MIN_SIZE)?;
     let (style, radius) = common_style(run, frames, settings)?;
-    sph_io::ensure_dir(dir)?;
+    sph_io::ensure_dir(dir).map_err(RenderError::from)?;
     let mut written = Vec::with_capacity(frames.len());
     for frame in frames {
         let loaded = run.load(frame, &settings.field)?;
-        let image = render_frame(
-            &particles(&loaded, radius),
-            &style,
-            &time_label(loaded.time, loaded.index),
-        );
+        let caption = time_label(loaded.time, loaded.index);
+        let image = draw(&loaded, &style, radius, &caption)?;
         let path = dir.join(format!("frame_{:05}.png", frame.index));
         image.save_png(&path)?;
         written.push(path);
