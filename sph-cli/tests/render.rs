@@ -4,9 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{
-    arg, assert_failure, assert_success, scratch, small_dam_break, sph, stdout, write_scene,
-};
+use common::{arg, assert_failure, assert_success, scratch, sph, stdout};
 
 /// Width and height from the IHDR chunk of a PNG file.
 fn png_size(path: &Path) -> (u32, u32) {
@@ -25,22 +23,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 #[test]
 fn preview_render_and_plot_of_a_run() {
     let dir = scratch("render_cli");
-    let mut scene = small_dam_break();
-    scene["end_time"] = serde_json::json!(0.03);
-    let path = write_scene(&dir, "dam.json", &scene);
-    let out = dir.join("out");
-    let run = sph(
-        &dir,
-        &[
-            "run",
-            arg(&path),
-            "--out",
-            arg(&out),
-            "--preview",
-            "--quiet",
-        ],
-    );
-    assert_success(&run);
+    let (_, out) = common::run_small_dam_break(&dir, 0.03, &["--preview"]);
     assert_eq!(png_size(&out.join("preview.png")), (800, 600));
     let frames = common::frame_files(&out).len();
     assert!(frames >= 3, "{frames} frames");

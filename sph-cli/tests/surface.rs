@@ -4,9 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{
-    arg, assert_failure, assert_success, scratch, small_dam_break, sph, stdout, write_scene,
-};
+use common::{arg, assert_failure, assert_success, scratch, sph, stdout};
 
 /// The header of a binary PLY file, up to `end_header`.
 fn ply_header(path: &Path) -> String {
@@ -36,22 +34,7 @@ fn element_count(header: &str, name: &str) -> usize {
 #[test]
 fn run_with_surface_and_sph_surface_write_the_same_meshes() {
     let dir = scratch("surface_cli");
-    let mut scene = small_dam_break();
-    scene["end_time"] = serde_json::json!(0.02);
-    let path = write_scene(&dir, "dam.json", &scene);
-    let out = dir.join("out");
-    let run = sph(
-        &dir,
-        &[
-            "run",
-            arg(&path),
-            "--out",
-            arg(&out),
-            "--surface",
-            "--quiet",
-        ],
-    );
-    assert_success(&run);
+    let (path, out) = common::run_small_dam_break(&dir, 0.02, &["--surface"]);
     let frames = common::frame_files(&out).len();
     assert!(frames >= 3, "{frames} frames");
     let live: Vec<Vec<u8>> = (0..frames)

@@ -106,6 +106,15 @@ pub enum IoError {
         reason: String,
     },
 
+    /// The output folder of a run holds no frame of the kind asked for.
+    #[error("{path}: no frames: {reason}")]
+    NoFrames {
+        /// The folder searched (`OUT/frames`).
+        path: PathBuf,
+        /// Why none was found.
+        reason: String,
+    },
+
     /// A path cannot name a file to be written (no file name, e.g. `/` or `..`).
     #[error("{path}: invalid output path: {reason}")]
     InvalidPath {
@@ -171,6 +180,7 @@ impl IoError {
             | IoError::CsvHeader { path, .. }
             | IoError::Json { path, .. }
             | IoError::NotADirectory { path, .. }
+            | IoError::NoFrames { path, .. }
             | IoError::InvalidPath { path, .. } => path,
         }
     }

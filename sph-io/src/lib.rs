@@ -24,6 +24,7 @@
 
 mod csv;
 mod error;
+mod frame_files;
 mod fs;
 mod json;
 mod ply;
@@ -33,6 +34,7 @@ mod xml;
 
 pub use csv::{CsvValue, CsvWriter, Table, read_csv};
 pub use error::{IoError, JsonErrorCategory};
+pub use frame_files::{frame_number, list_frame_files, run_frames};
 pub use fs::{ensure_dir, write_atomic, write_file_atomic};
 pub use json::{parse_json, read_json, write_json_pretty};
 pub use ply::{

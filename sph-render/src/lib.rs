@@ -48,8 +48,8 @@ pub use image::{GLYPH_SIZE, Image, Rgb, format_number, text_width};
 pub use mesh_picture::{MeshView, draw_mesh, render_mesh};
 pub use picture::{
     BACKGROUND, BAR_PANEL, CAPTION, MAX_SIZE, MIN_SIZE, Particles, Style, TEXT, check_size,
-    draw_caption_and_bar, draw_color_bar, draw_particles, render_frame, shaded, sphere_shade,
-    time_label,
+    draw_caption_and_bar, draw_color_bar, draw_particles, render_frame, render_view, shaded,
+    sphere_shade, time_label,
 };
 pub use plot::{
     INK, LinePlot, MIN_PLOT_SIZE, PLOT_BACKGROUND, Series, render_plot, tick_label, ticks,

@@ -4,9 +4,7 @@
 use crate::camera::Camera;
 use crate::color::ColorScale;
 use crate::image::Image;
-use crate::picture::{
-    AMBIENT, BACKGROUND, BAR_PANEL, CAPTION, DIFFUSE, LIGHT, Style, draw_caption_and_bar, shaded,
-};
+use crate::picture::{AMBIENT, DIFFUSE, LIGHT, Style, render_view, shaded};
 
 /// A triangle mesh as the renderer takes it: positions, normals and one value per vertex,
 /// triangles as vertex indices (what a reconstructed surface gives).
@@ -106,25 +104,16 @@ pub fn draw_mesh(
 /// A whole picture of a mesh: the shaded surface, the colour bar panel, and `caption` (the
 /// time) at the top left; the same layout as [`crate::render_frame`].
 pub fn render_mesh(mesh: &MeshView<'_>, style: &Style, caption: &str) -> Image {
-    let mut image = Image::new(style.width, style.height, BACKGROUND);
-    let view_w = style.width.saturating_sub(BAR_PANEL).max(1);
-    let view_h = style.height.saturating_sub(CAPTION).max(1);
-    let camera = Camera::fit(style.projection, &style.bounds, view_w, view_h);
-    draw_mesh(
-        &mut image,
-        (0, i64::from(CAPTION), view_w, view_h),
-        &camera,
-        mesh,
-        &style.scale,
-    );
-    draw_caption_and_bar(&mut image, caption, view_w, style);
-    image
+    render_view(style, caption, |image, viewport, camera| {
+        draw_mesh(image, viewport, camera, mesh, &style.scale);
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::camera::{Axis, Bounds, Projection};
+    use crate::picture::{BACKGROUND, BAR_PANEL, CAPTION};
 
     fn style() -> Style {
         Style {

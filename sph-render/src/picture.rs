@@ -203,17 +203,24 @@ pub fn draw_caption_and_bar(image: &mut Image, caption: &str, panel_left: u32, s
 
 /// A whole picture: particles, colour bar panel, and `caption` (the time) at the top left.
 pub fn render_frame(particles: &Particles<'_>, style: &Style, caption: &str) -> Image {
+    render_view(style, caption, |image, viewport, camera| {
+        draw_particles(image, viewport, camera, particles, &style.scale);
+    })
+}
+
+/// A picture of `style`'s size with its caption and colour bar panel, whose viewport (left of
+/// the panel, below the caption) `draw` fills, given the viewport `(left, top, width,
+/// height)` and the camera fitted to it.
+pub fn render_view(
+    style: &Style,
+    caption: &str,
+    draw: impl FnOnce(&mut Image, (i64, i64, u32, u32), &Camera),
+) -> Image {
     let mut image = Image::new(style.width, style.height, BACKGROUND);
     let view_w = style.width.saturating_sub(BAR_PANEL).max(1);
     let view_h = style.height.saturating_sub(CAPTION).max(1);
     let camera = Camera::fit(style.projection, &style.bounds, view_w, view_h);
-    draw_particles(
-        &mut image,
-        (0, i64::from(CAPTION), view_w, view_h),
-        &camera,
-        particles,
-        &style.scale,
-    );
+    draw(&mut image, (0, i64::from(CAPTION), view_w, view_h), &camera);
     draw_caption_and_bar(&mut image, caption, view_w, style);
     image
 }

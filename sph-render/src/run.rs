@@ -63,15 +63,6 @@ pub struct RunOutput {
     scene: Option<SceneInfo>,
 }
 
-/// The number of a file named `frame_NNNNN.ply`.
-fn frame_number(name: &str) -> Option<usize> {
-    let digits = name.strip_prefix("frame_")?.strip_suffix(".ply")?;
-    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-        return None;
-    }
-    digits.parse().ok()
-}
-
 impl RunOutput {
     /// Lists the frames of the run in `dir` (in frame order) and reads its `scene.json`, if
     /// there is one.
@@ -82,41 +73,16 @@ impl RunOutput {
     /// [`RenderError::Io`] when `scene.json` is not valid (file, line, JSON path, reason).
     pub fn open(dir: impl AsRef<Path>) -> Result<Self, RenderError> {
         let dir = dir.as_ref().to_path_buf();
-        let frames_dir = dir.join("frames");
-        let no_frames = |reason: String| RenderError::NoFrames {
-            path: frames_dir.clone(),
-            reason,
-        };
-        if !dir.is_dir() {
-            return Err(no_frames(format!(
-                "{} is not a folder (give the output folder of `sph run`)",
-                dir.display()
-            )));
-        }
-        let entries = std::fs::read_dir(&frames_dir).map_err(|e| {
-            no_frames(if e.kind() == std::io::ErrorKind::NotFound {
-                "the folder does not exist (was the run made with --no-frames?)".into()
-            } else {
-                format!("cannot list the folder: {e}")
-            })
-        })?;
-        let mut frames = Vec::new();
-        for entry in entries {
-            let entry = entry.map_err(|e| no_frames(format!("cannot list the folder: {e}")))?;
-            if let Some(index) = entry.file_name().to_str().and_then(frame_number) {
-                frames.push(FrameFile {
-                    index,
-                    path: entry.path(),
-                });
-            }
-        }
-        if frames.is_empty() {
-            return Err(no_frames(
-                "the folder holds no frame_NNNNN.ply file (was the run made with --no-frames?)"
-                    .into(),
-            ));
-        }
-        frames.sort_by_key(|f| f.index);
+        let frames = sph_io::run_frames(&dir, "ply")
+            .map_err(|e| match e {
+                sph_io::IoError::NoFrames { path, reason } => {
+                    RenderError::NoFrames { path, reason }
+                }
+                other => RenderError::Io(other),
+            })?
+            .into_iter()
+            .map(|(index, path)| FrameFile { index, path })
+            .collect();
         let scene_path = dir.join("scene.json");
         let scene = if scene_path.exists() {
             let scene: SceneInfo = sph_io::read_json(&scene_path)?;
@@ -242,19 +208,5 @@ impl RunOutput {
             positions,
             values,
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn frame_names_are_recognised_strictly() {
-        assert_eq!(frame_number("frame_00012.ply"), Some(12));
-        assert_eq!(frame_number("frame_.ply"), None);
-        assert_eq!(frame_number("frame_0001.ply.tmp"), None);
-        assert_eq!(frame_number(".frame_00001.ply.5.0.tmp"), None);
-        assert_eq!(frame_number("frame_x1.ply"), None);
     }
 }

@@ -31,18 +31,6 @@ pub enum FieldSelection {
 /// The derived field `speed`, `|(vx, vy, vz)|`.
 pub const SPEED: &str = "speed";
 
-/// The number of a file named `frame_NNNNN.<extension>`.
-fn frame_number(name: &str, extension: &str) -> Option<usize> {
-    let digits = name
-        .strip_prefix("frame_")?
-        .strip_suffix(extension)?
-        .strip_suffix('.')?;
-    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-        return None;
-    }
-    digits.parse().ok()
-}
-
 /// The PLY frames of the run in `out` (`out/frames/frame_NNNNN.ply`), in frame order.
 ///
 /// # Errors
@@ -50,48 +38,14 @@ fn frame_number(name: &str, extension: &str) -> Option<usize> {
 /// [`SurfaceError::NoFrames`] when `out` is not a folder, or `out/frames` is missing or holds
 /// no PLY frame.
 pub fn list_frames(out: impl AsRef<Path>) -> Result<Vec<FrameFile>, SurfaceError> {
-    let out = out.as_ref();
-    let dir = out.join("frames");
-    let no_frames = |reason: String| SurfaceError::NoFrames {
-        path: dir.clone(),
-        reason,
-    };
-    if !out.is_dir() {
-        return Err(no_frames(format!(
-            "{} is not a folder (give the output folder of `sph run`)",
-            out.display()
-        )));
-    }
-    let entries = std::fs::read_dir(&dir).map_err(|e| {
-        no_frames(if e.kind() == std::io::ErrorKind::NotFound {
-            "the folder does not exist (was the run made with --no-frames?)".into()
-        } else {
-            format!("cannot list the folder: {e}")
-        })
-    })?;
-    let mut frames = Vec::new();
-    for entry in entries {
-        let entry = entry.map_err(|e| no_frames(format!("cannot list the folder: {e}")))?;
-        if let Some(index) = entry
-            .file_name()
-            .to_str()
-            .and_then(|name| frame_number(name, "ply"))
-        {
-            frames.push(FrameFile {
-                index,
-                path: entry.path(),
-            });
-        }
-    }
-    if frames.is_empty() {
-        return Err(no_frames(
-            "the folder holds no frame_NNNNN.ply file (surfaces are made from PLY frames: \
-             run with --format ply or both)"
-                .into(),
-        ));
-    }
-    frames.sort_by_key(|f| f.index);
-    Ok(frames)
+    Ok(sph_io::run_frames(out, "ply")
+        .map_err(|e| match e {
+            sph_io::IoError::NoFrames { path, reason } => SurfaceError::NoFrames { path, reason },
+            other => SurfaceError::Io(other),
+        })?
+        .into_iter()
+        .map(|(index, path)| FrameFile { index, path })
+        .collect())
 }
 
 /// The frame numbered `index` of `frames` (the list of the run in `out`).
@@ -142,7 +96,7 @@ pub fn remove_surfaces(out: impl AsRef<Path>, first: usize) -> Result<usize, Sur
         let Some(name) = name.to_str() else { continue };
         let number = [MeshFormat::Ply, MeshFormat::Obj]
             .iter()
-            .find_map(|f| frame_number(name, f.extension()));
+            .find_map(|f| sph_io::frame_number(name, f.extension()));
         if number.is_some_and(|k| k >= first) {
             let path = entry.path();
             std::fs::remove_file(&path).map_err(|e| io(&path, "remove the surface", e))?;

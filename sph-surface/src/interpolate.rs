@@ -108,10 +108,10 @@ impl PerVertex<'_> {
             .collect();
         let weights: Vec<f64> = offsets
             .iter()
-            .map(|d| f64::from(kernel.value(norm(*d) as Real)))
+            .map(|d| real(kernel.value(norm(*d) as Real)))
             .collect();
         let total: f64 = weights.iter().sum();
-        if !(total > 0.0) {
+        if total.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             let nearest = self.nearest(x);
             return self.fields.iter().map(|f| f[nearest]).collect();
         }
@@ -185,9 +185,16 @@ fn inverse_if_spread(c: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     };
     let det = c[0][0] * cof(0, 0) + c[0][1] * cof(0, 1) + c[0][2] * cof(0, 2);
     let trace = (c[0][0] + c[1][1] + c[2][2]) / 3.0;
-    if !(trace > 0.0) || !(det / (trace * trace * trace) > MIN_SPREAD) {
+    let spread = det / (trace * trace * trace);
+    if trace.is_nan() || trace <= 0.0 || spread.is_nan() || spread <= MIN_SPREAD {
         return None;
     }
     // The inverse is the transposed cofactor matrix over the determinant (symmetric here).
     Some([0, 1, 2].map(|a| [0, 1, 2].map(|b| cof(b, a) / det)))
+}
+
+/// A kernel value as `f64` (`Real` is `f64`, or `f32` with sph-kernels' `f32` feature).
+#[allow(clippy::unnecessary_cast)]
+fn real(x: Real) -> f64 {
+    x as f64
 }

@@ -97,6 +97,19 @@ pub fn small_dam_break() -> serde_json::Value {
     })
 }
 
+/// Runs [`small_dam_break`] to `end_time` from `dir/dam.json` into `dir/out` with `--quiet`
+/// and the `extra` options, asserts that it succeeded, and returns the scene file and `out`.
+pub fn run_small_dam_break(dir: &Path, end_time: f64, extra: &[&str]) -> (PathBuf, PathBuf) {
+    let mut scene = small_dam_break();
+    scene["end_time"] = serde_json::json!(end_time);
+    let path = write_scene(dir, "dam.json", &scene);
+    let out = dir.join("out");
+    let mut args = vec!["run", arg(&path), "--out", arg(&out), "--quiet"];
+    args.extend_from_slice(extra);
+    assert_success(&sph(dir, &args));
+    (path, out)
+}
+
 /// Fluid particles of [`small_dam_break`].
 pub const SMALL_DAM_BREAK_PARTICLES: usize = 10 * 15 * 5;
 
