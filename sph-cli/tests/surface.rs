@@ -211,7 +211,10 @@ fn run_with_surface_and_sph_surface_write_the_same_meshes() {
         "{err}"
     );
     let err = assert_failure(&sph(&dir, &["surface", arg(&dir)]));
-    assert!(err.contains("frames: no frames to reconstruct"), "{err}");
+    assert!(
+        err.contains("frames: no frames: the folder does not exist"),
+        "{err}"
+    );
     let err = assert_failure(&sph(
         &dir,
         &[

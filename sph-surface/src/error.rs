@@ -9,7 +9,8 @@ use sph_io::IoError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SurfaceError {
-    /// Reading a frame or `scene.json`, or writing a mesh, failed.
+    /// Reading a frame or `scene.json`, or writing a mesh, failed; also a run without PLY
+    /// frames (`IoError::NoFrames`).
     #[error(transparent)]
     Io(#[from] IoError),
 
@@ -19,15 +20,6 @@ pub enum SurfaceError {
         /// The path of `scene.json`.
         path: PathBuf,
         /// Why it cannot be used.
-        reason: String,
-    },
-
-    /// The output folder of a run holds no frame.
-    #[error("{path}: no frames to reconstruct: {reason}")]
-    NoFrames {
-        /// The folder searched (`OUT/frames`).
-        path: PathBuf,
-        /// Why none was found.
         reason: String,
     },
 

@@ -35,14 +35,10 @@ pub const SPEED: &str = "speed";
 ///
 /// # Errors
 ///
-/// [`SurfaceError::NoFrames`] when `out` is not a folder, or `out/frames` is missing or holds
-/// no PLY frame.
+/// [`SurfaceError::Io`] with [`sph_io::IoError::NoFrames`] when `out` is not a folder, or
+/// `out/frames` is missing or holds no PLY frame.
 pub fn list_frames(out: impl AsRef<Path>) -> Result<Vec<FrameFile>, SurfaceError> {
-    Ok(sph_io::run_frames(out, "ply")
-        .map_err(|e| match e {
-            sph_io::IoError::NoFrames { path, reason } => SurfaceError::NoFrames { path, reason },
-            other => SurfaceError::Io(other),
-        })?
+    Ok(sph_io::run_frames(out, "ply")?
         .into_iter()
         .map(|(index, path)| FrameFile { index, path })
         .collect())
