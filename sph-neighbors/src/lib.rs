@@ -31,6 +31,8 @@
 //! # }
 //! ```
 #![warn(missing_docs)]
+// All `unsafe` code is in `grid::csr_fill`, which allows it; the compiler refuses it elsewhere.
+#![deny(unsafe_code)]
 // Casts between `Real` and `f64` are no-ops in double precision but needed with the `f32`
 // feature of `sph-kernels`.
 #![allow(clippy::unnecessary_cast)]

@@ -282,3 +282,43 @@ fn output_reuse_across_sizes() {
     grid.query_self(small, 0.06, &mut out).unwrap();
     assert_eq!(out, before);
 }
+
+/// `min..max` points spread over the unit cube.
+fn unit_cube_points(min: usize, max: usize) -> impl Strategy<Value = Vec<Vector>> {
+    prop::collection::vec(
+        (0.0 as Real..1.0, 0.0 as Real..1.0, 0.0 as Real..1.0).prop_map(|(x, y, z)| v(x, y, z)),
+        min..max,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    /// Sets of several self-query work chunks (about a thousand particles each), whose lists the
+    /// query assembles from several chunk buffers into the CSR arrays, in random and in Morton
+    /// order, in boxes with and without periodic axes; the exact lists (not only their sets)
+    /// are the same on 1 and 3 threads.
+    #[test]
+    fn many_chunks_against_oracle(
+        p in unit_cube_points(1500, 2500),
+        axes in prop::array::uniform3(any::<bool>()),
+        cells in prop::array::uniform3(3usize..9),
+        radius in 0.05 as Real..0.2,
+        morton in any::<bool>(),
+    ) {
+        let len = v(cells[0] as Real, cells[1] as Real, cells[2] as Real) * radius;
+        let per = periodic_box(Vector::ZERO, len, axes);
+        let mut p: Vec<Vector> = p.iter().map(|x| *x * len).collect();
+        if morton {
+            let perm = sph_neighbors::morton_permutation(&p, radius);
+            sph_neighbors::apply_permutation(&mut p, &perm, &mut Vec::new()).unwrap();
+        }
+        check_self(&p, radius, radius, &per)?;
+        check_cross(&p[..p.len() / 3], &p, radius, radius, &per)?;
+        let lists = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| self_neighbors(&p, radius, &per).unwrap())
+        };
+        prop_assert_eq!(lists(1), lists(3));
+    }
+}

@@ -1,0 +1,262 @@
+//! The per-point search: the gather over the stencil's cells, skipping those beyond the radius,
+//! and the vectorised scan of a cell's candidates.
+
+use sph_kernels::math::{Real, Vector};
+
+use super::CompactHashGrid;
+use super::stencil::{AxisList, StencilCache};
+use crate::morton::morton_encode;
+
+/// Search parameters shared by the per-particle gathers of one query.
+pub(super) struct Search {
+    pub(super) radius: Real,
+    pub(super) r2: Real,
+}
+
+/// Candidates per block of the distance scan.
+const SCAN_BLOCK: usize = 64;
+
+/// Per-worker state of a query: the stencil cache and the distance block (kept out of the
+/// per-cell scan so that it is not re-initialised for every cell).
+pub(super) struct Worker {
+    pub(super) cache: StencilCache,
+    d2: [Real; SCAN_BLOCK],
+}
+
+impl Worker {
+    pub(super) fn new() -> Self {
+        Self {
+            cache: StencilCache::new(),
+            d2: [0.0; SCAN_BLOCK],
+        }
+    }
+}
+
+impl CompactHashGrid {
+    /// Appends to `out` the grid particles within the radius of `x` (excluding index `skip`),
+    /// with `cache` centred on the point's home cell.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+    #[inline(always)]
+    pub(super) fn gather(
+        &self,
+        search: &Search,
+        x: Vector,
+        t: [Real; 3],
+        home: [i64; 3],
+        skip: u32,
+        w: &mut Worker,
+        out: &mut Vec<u32>,
+    ) {
+        let Worker { cache, d2 } = w;
+        if !cache.any {
+            return;
+        }
+        // Fast path: the padded range stays within the 3 x 3 x 3 stencil on every axis (always,
+        // but for rounding cases next to cell faces and periodic axes of fewer than 3 cells).
+        let mut gaps = [[0.0 as Real; 3]; 3];
+        let mut reach: Real = 0.0;
+        let mut fast = home == cache.centre;
+        for a in 0..3 {
+            let ax = &self.axes[a];
+            let (r_cells, lo, hi) = self.axis_range(a, x[a], t[a], home[a], search.radius);
+            reach = reach.max(r_cells * ax.width);
+            fast &= lo >= -1 && hi <= 1 && (!ax.periodic || ax.cells >= 3);
+            let c = home[a] as Real;
+            let below = (t[a] - c).max(0.0) * ax.width;
+            let above = (c + 1.0 - t[a]).max(0.0) * ax.width;
+            gaps[a] = [
+                if lo <= -1 {
+                    below * below
+                } else {
+                    Real::INFINITY
+                },
+                0.0,
+                if hi >= 1 {
+                    above * above
+                } else {
+                    Real::INFINITY
+                },
+            ];
+        }
+        if !fast {
+            return self.gather_general(search, x, t, home, skip, w, out);
+        }
+        let reach2 = reach * reach;
+        for dz in 0..3 {
+            let gz = gaps[2][dz];
+            if gz >= reach2 {
+                continue;
+            }
+            for dy in 0..3 {
+                let gzy = gz + gaps[1][dy];
+                if gzy >= reach2 {
+                    continue;
+                }
+                // Cells adjacent along x are often adjacent in cell order too (the x bit is the
+                // lowest of the Morton key): their ranges are merged into one scan, which keeps
+                // the documented order and saves per-scan overhead.
+                let row = dz * 9 + dy * 3;
+                let (mut a, mut b, mut home_row) = (0u32, 0u32, false);
+                for dx in 0..3 {
+                    if gzy + gaps[0][dx] >= reach2 {
+                        continue;
+                    }
+                    let (ca, cb) = cache.ranges[row + dx];
+                    if ca == cb {
+                        continue;
+                    }
+                    if a != b && ca != b {
+                        self.scan_range(x, a, b, home_row, search.r2, skip, d2, out);
+                        home_row = false;
+                        a = ca;
+                    } else if a == b {
+                        a = ca;
+                    }
+                    b = cb;
+                    home_row |= row + dx == 13;
+                }
+                if a != b {
+                    self.scan_range(x, a, b, home_row, search.r2, skip, d2, out);
+                }
+            }
+        }
+    }
+
+    /// [`scan`](Self::scan) of `a..b`, excluding `skip` only if the range holds the home cell.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn scan_range(
+        &self,
+        x: Vector,
+        a: u32,
+        b: u32,
+        home: bool,
+        r2: Real,
+        skip: u32,
+        d2: &mut [Real; SCAN_BLOCK],
+        out: &mut Vec<u32>,
+    ) {
+        if home {
+            self.scan::<true>(x, a as usize, b as usize, r2, skip, d2, out);
+        } else {
+            self.scan::<false>(x, a as usize, b as usize, r2, skip, d2, out);
+        }
+    }
+
+    /// The general case of [`gather`](Self::gather): wider ranges (rounding next to faces), a
+    /// stencil centre other than the home cell, periodic axes of fewer than 3 cells.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn gather_general(
+        &self,
+        search: &Search,
+        x: Vector,
+        t: [Real; 3],
+        home: [i64; 3],
+        skip: u32,
+        w: &mut Worker,
+        out: &mut Vec<u32>,
+    ) {
+        let Worker { cache, d2 } = w;
+        let mut lists = [AxisList::new(), AxisList::new(), AxisList::new()];
+        let mut reach: Real = 0.0;
+        for a in 0..3 {
+            let r = self.axis_list(
+                a,
+                x[a],
+                t[a],
+                home[a],
+                cache.centre[a],
+                search.radius,
+                &mut lists[a],
+            );
+            reach = reach.max(r);
+        }
+        let reach2 = reach * reach;
+        let [lx, ly, lz] = &lists;
+        for iz in 0..lz.len {
+            for iy in 0..ly.len {
+                let g_zy = lz.gap2[iz] + ly.gap2[iy];
+                if g_zy >= reach2 {
+                    continue;
+                }
+                for ix in 0..lx.len {
+                    if g_zy + lx.gap2[ix] >= reach2 {
+                        continue;
+                    }
+                    let (dx, dy, dz) = (lx.digit[ix], ly.digit[iy], lz.digit[iz]);
+                    let (a, b) = if dx < 3 && dy < 3 && dz < 3 {
+                        cache.ranges[dz as usize * 9 + dy as usize * 3 + dx as usize]
+                    } else {
+                        self.cell_range(morton_encode(lx.rel[ix], ly.rel[iy], lz.rel[iz]))
+                    };
+                    self.scan::<true>(x, a as usize, b as usize, search.r2, skip, d2, out);
+                }
+            }
+        }
+    }
+
+    /// Appends the particles `a..b` (in cell order) within `sqrt(r2)` of `x`, excluding index
+    /// `skip` if `SKIP`.
+    ///
+    /// The squared distances of a block of candidates are computed first, in a loop the compiler
+    /// vectorises, with exactly the expression of [`Periodicity::separation`] and
+    /// `length_squared` (so the result is bit-identical to the oracle); the hits are then
+    /// extracted from a bit mask, which costs per hit rather than per candidate and has no
+    /// unpredictable branch.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn scan<const SKIP: bool>(
+        &self,
+        x: Vector,
+        a: usize,
+        b: usize,
+        r2: Real,
+        skip: u32,
+        d2: &mut [Real; SCAN_BLOCK],
+        out: &mut Vec<u32>,
+    ) {
+        const BLOCK: usize = SCAN_BLOCK;
+        let [sx, sy, sz] = &self.spos;
+        let mut k0 = a;
+        while k0 < b {
+            let m = (b - k0).min(BLOCK);
+            let (bx, by, bz) = (&sx[k0..k0 + m], &sy[k0..k0 + m], &sz[k0..k0 + m]);
+            if self.periodicity.is_periodic() {
+                for k in 0..m {
+                    let d = self
+                        .periodicity
+                        .separation(x, Vector::new(bx[k], by[k], bz[k]));
+                    d2[k] = d.length_squared();
+                }
+            } else {
+                for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
+                    let (dx, dy, dz) = (x.x - px, x.y - py, x.z - pz);
+                    *d = dx * dx + dy * dy + dz * dz;
+                }
+            }
+            // Groups of 8 with constant shifts compile to packed compares and mask moves; lanes
+            // past `m` hold stale values and are masked off.
+            let mut mask = 0u64;
+            for (g, group) in d2.chunks_exact(8).enumerate().take(m.div_ceil(8)) {
+                let mut bits = 0u64;
+                for (i, &d) in group.iter().enumerate() {
+                    bits |= ((d < r2) as u64) << i;
+                }
+                mask |= bits << (8 * g);
+            }
+            if m < 64 {
+                mask &= (1u64 << m) - 1;
+            }
+            let ids = &self.sorted[k0..k0 + m];
+            while mask != 0 {
+                let j = ids[mask.trailing_zeros() as usize];
+                mask &= mask - 1;
+                if !SKIP || j != skip {
+                    out.push(j);
+                }
+            }
+            k0 += m;
+        }
+    }
+}
