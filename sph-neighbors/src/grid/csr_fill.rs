@@ -2,7 +2,7 @@
 //! counts and the lists, produced in cell order, to their places in the CSR arrays, which are in
 //! particle order.
 //!
-//! Safe Rust cannot hand parallel workers mutable access to positions of one slice that are
+//! Safe Rust cannot hand parallel workers plain mutable access to positions of one slice that are
 //! disjoint but interleaved (`sorted[s] + 1` for the counts, `offsets[i]..offsets[i + 1]` for
 //! the lists): the chunks of cells do not own contiguous parts of the destination. The writes go
 //! through a raw pointer instead, and are sound because
@@ -18,6 +18,11 @@
 //! 3. the destination is exclusively borrowed for the whole parallel section (`&mut` in the
 //!    functions' signatures) and is not read while it is written; the sources are other
 //!    allocations, so no copy overlaps its destination.
+//!
+//! A safe version was measured: relaxed atomic stores of each particle's count and list place
+//! by particle index in the chunks' pass, then a gather of the lists by blocks of particles into
+//! contiguous parts of the CSR arrays. It gave the same lists at 2-8% more CPU time per self
+//! query (100k and 1M particles), so these writes stay.
 
 use rayon::prelude::*;
 

@@ -88,6 +88,8 @@
 
 mod build;
 mod cells;
+// The crate denies `unsafe_code` (lib.rs); this module alone, whose `// SAFETY:` comments give
+// each invariant, may use it.
 #[allow(unsafe_code)]
 mod csr_fill;
 mod queries;
