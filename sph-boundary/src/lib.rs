@@ -80,6 +80,7 @@
 //! with the cubic spline), because the surface deficit of `sum_k W_bk` is a property of the
 //! kernel truncation, not of the resolution.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod box_container;
 mod correction;

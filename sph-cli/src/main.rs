@@ -2,6 +2,8 @@
 //! per-step statistics, list and print the built-in scenes, benchmark the DFSPH step, and draw
 //! runs as PNG pictures and plots.
 
+#![forbid(unsafe_code)]
+
 mod bench;
 mod check;
 mod format;

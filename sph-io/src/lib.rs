@@ -21,6 +21,7 @@
 //! # Ok::<(), sph_io::IoError>(())
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod csv;
 mod error;

@@ -26,6 +26,7 @@
 //! # Ok::<(), sph_render::RenderError>(())
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod camera;
 mod color;

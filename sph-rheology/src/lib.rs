@@ -52,6 +52,7 @@
 //! assert!(laws[1].is_newtonian());
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 // `x as Real` is a no-op in double precision but a conversion under `sph-kernels/f32`.
 #![allow(clippy::unnecessary_cast)]
 

@@ -54,6 +54,7 @@
 //! # }
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 // `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
 #![allow(clippy::unnecessary_cast)]
 

@@ -27,6 +27,7 @@
 //! # Ok::<(), sph_surface::SurfaceError>(())
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod error;
 mod frames;

@@ -7,6 +7,8 @@
 //! - `cargo xtask export-scenes`: writes every built-in scene to `scenes/<name>.json`, as
 //!   `sph scene NAME` prints it (a test of `sph-sim` checks that the files stay equal).
 
+#![forbid(unsafe_code)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::Instant;
