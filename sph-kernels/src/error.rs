@@ -12,4 +12,16 @@ pub enum KernelError {
         /// The rejected radius.
         value: f64,
     },
+    /// A lattice spacing for the lattice sums that is not positive and finite, or too small
+    /// for the support radius.
+    #[error(
+        "lattice sums: spacing must be positive, finite and at least 1/64 of the support radius \
+         {support_radius}, got {spacing}"
+    )]
+    LatticeSpacing {
+        /// The rejected spacing.
+        spacing: f64,
+        /// The kernel's support radius.
+        support_radius: f64,
+    },
 }

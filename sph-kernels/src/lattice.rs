@@ -5,8 +5,8 @@
 //! sums are exact numbers of the kernel and the support ratio alone (independent of the scale):
 //! the constants here normalise the viscosity operator and bound its explicit time step.
 
-use crate::Kernel;
 use crate::math::{Real, Vector};
+use crate::{Kernel, KernelError};
 
 /// The kernel summed over the neighbours of one particle of an infinite simple cubic lattice.
 ///
@@ -54,7 +54,41 @@ pub struct LatticeSums {
 impl LatticeSums {
     /// The sums of `kernel` on a lattice of spacing `spacing`, with the viscosity regulariser
     /// `eta^2 = eta_factor (h/2)^2` (`h` the support radius).
+    ///
+    /// # Panics
+    ///
+    /// Where [`LatticeSums::try_new`] returns an error: a spacing that is not positive and
+    /// finite, or more than [`LatticeSums::MAX_REACH`] spacings in the support radius.
     pub fn new<K: Kernel>(kernel: &K, spacing: Real, eta_factor: Real) -> Self {
+        match Self::try_new(kernel, spacing, eta_factor) {
+            Ok(sums) => sums,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Most lattice spacings the support radius may span in [`LatticeSums::try_new`] (the sums
+    /// visit `(2 reach + 1)^3` lattice points).
+    pub const MAX_REACH: Real = 64.0;
+
+    /// [`LatticeSums::new`], refusing a spacing that is not positive and finite, or so small
+    /// against the support radius (more than [`LatticeSums::MAX_REACH`] spacings) that the
+    /// sums would not finish, with [`KernelError::LatticeSpacing`].
+    pub fn try_new<K: Kernel>(
+        kernel: &K,
+        spacing: Real,
+        eta_factor: Real,
+    ) -> Result<Self, KernelError> {
+        let h = kernel.support_radius();
+        if !(spacing.is_finite() && spacing > 0.0 && h / spacing <= Self::MAX_REACH) {
+            return Err(KernelError::LatticeSpacing {
+                spacing: spacing as f64,
+                support_radius: h as f64,
+            });
+        }
+        Ok(Self::sums(kernel, spacing, eta_factor))
+    }
+
+    fn sums<K: Kernel>(kernel: &K, spacing: Real, eta_factor: Real) -> Self {
         let h = kernel.support_radius();
         let reach = (h / spacing).ceil() as i32;
         let shepard = Self::shepard_sum(kernel, Vector::splat(spacing));

@@ -298,3 +298,17 @@ fn constructors_reject_bad_support_radii() {
     assert_eq!(CubicSpline::new(0.1).map(|k| k.support_radius()), Ok(0.1));
     assert_eq!(WendlandC2::new(0.1).map(|k| k.support_radius()), Ok(0.1));
 }
+
+#[test]
+fn lattice_sums_refuse_a_spacing_they_cannot_sum_over() {
+    use sph_kernels::{CubicSpline, KernelError, LatticeSums};
+    let kernel = CubicSpline::new(2.0).unwrap();
+    for spacing in [0.0, -1.0, sph_kernels::math::Real::NAN, 1e-3] {
+        match LatticeSums::try_new(&kernel, spacing, 0.01) {
+            Err(KernelError::LatticeSpacing { .. }) => {}
+            other => panic!("spacing {spacing}: {:?}", other.map(|s| s.shepard)),
+        }
+    }
+    let sums = LatticeSums::try_new(&kernel, 1.0, 0.01).expect("a lattice at h = 2 dx");
+    assert_eq!(sums, LatticeSums::new(&kernel, 1.0, 0.01));
+}
