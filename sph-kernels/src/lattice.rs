@@ -73,6 +73,8 @@ impl LatticeSums {
     /// [`LatticeSums::new`], refusing a spacing that is not positive and finite, or so small
     /// against the support radius (more than [`LatticeSums::MAX_REACH`] spacings) that the
     /// sums would not finish, with [`KernelError::LatticeSpacing`].
+    // `x as f64` is a no-op in double precision but a conversion under the `f32` feature.
+    #[allow(clippy::unnecessary_cast)]
     pub fn try_new<K: Kernel>(
         kernel: &K,
         spacing: Real,
