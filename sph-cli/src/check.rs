@@ -42,7 +42,7 @@ pub fn run(args: &CheckArgs) -> Result<()> {
         TimeStepConfig::Fixed { dt } => format!("fixed, {dt:.3e} s"),
         TimeStepConfig::Adaptive { cfl, min, max } => format!(
             "adaptive (CFL {cfl}), first step {:.3e} s, within [{min:.1e}, {max:.1e}] s",
-            crate::real(sim.world().dt)
+            crate::real(sim.world().clock.dt)
         ),
     };
     println!("  time step    {steps}");

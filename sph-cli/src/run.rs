@@ -330,7 +330,7 @@ fn print_settings(sim: &Simulation, origin: &str, out: &Path, write_frames: bool
         "  gravity         {:?} m/s^2 (ramp {} s)",
         scene.gravity, scene.gravity_ramp
     );
-    println!("  speed bound     {:.3} m/s", world.max_speed);
+    println!("  speed bound     {:.3} m/s", world.params.max_speed);
     println!(
         "  run             to t = {} s, {} frames/s, frames {}",
         scene.end_time,

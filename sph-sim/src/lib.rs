@@ -84,7 +84,7 @@ pub use simulation::{Observer, Simulation};
 pub use sizing::SceneSize;
 pub use stages::{Access, Field, Pipeline, PipelineBuilder, Stage};
 pub use stats::{MaterialStats, RunSummary, StepStats};
-pub use world::{World, WorldParts};
+pub use world::{Clock, StepParameters, World, WorldParts};
 
 /// Boundary handling (`sph-boundary`): mirror walls, boundary particles, samplers.
 pub use sph_boundary as boundary;

@@ -9,6 +9,7 @@ use sph_solvers::{FluidParticles, Neighborhood, NonPressureForce};
 
 use crate::scene::Scene;
 use crate::stages::{Pipeline, PipelineBuilder};
+use crate::world::{Clock, StepParameters};
 use crate::{Checkpoint, RunSummary, SimError, StepStats, World};
 
 /// Receives the steps and frames of a run (see [`Simulation::run`]).
@@ -84,19 +85,20 @@ impl Simulation {
             neighborhood,
             pressure: built.pressure,
             forces: built.viscosity,
-            time_stepping: built.time_stepping,
-            gravity: crate::setup::v(scene.gravity),
-            gravity_ramp: scene.gravity_ramp,
-            particle_radius: scene.particle_radius,
-            kernel: scene.kernel,
-            domain: built.domain,
-            max_speed: built.max_speed,
-            time: 0.0,
-            step: 0,
-            dt: built.initial_dt,
-            flow_dt: built.initial_dt,
-            last_pressure_iterations: 0,
-            next_stop: None,
+            params: StepParameters {
+                time_stepping: built.time_stepping,
+                gravity: crate::setup::v(scene.gravity),
+                gravity_ramp: scene.gravity_ramp,
+                particle_radius: scene.particle_radius,
+                kernel: scene.kernel,
+                domain: built.domain,
+                max_speed: built.max_speed,
+            },
+            clock: Clock {
+                dt: built.initial_dt,
+                flow_dt: built.initial_dt,
+                ..Clock::default()
+            },
         };
         let tracked_materials = match rheology {
             Some(_) => scene.materials.iter().map(|m| m.name.clone()).collect(),
@@ -163,19 +165,19 @@ impl Simulation {
     /// Advances by one time step.
     pub fn step(&mut self) -> Result<&StepStats, SimError> {
         let start = std::time::Instant::now();
-        self.world.step += 1;
+        self.world.clock.step += 1;
         let mut stats = StepStats {
-            step: self.world.step,
+            step: self.world.clock.step,
             ..StepStats::default()
         };
         if let Err(e) = self.pipeline.run(&mut self.world, &mut stats) {
-            self.world.step -= 1;
+            self.world.clock.step -= 1;
             return Err(e);
         }
-        self.world.time += self.world.dt;
-        self.world.last_pressure_iterations = stats.pressure_iterations;
-        stats.time = self.world.time;
-        stats.dt = self.world.dt;
+        self.world.clock.time += self.world.clock.dt;
+        self.world.clock.last_pressure_iterations = stats.pressure_iterations;
+        stats.time = self.world.clock.time;
+        stats.dt = self.world.clock.dt;
         stats.wall_seconds = start.elapsed().as_secs_f64();
         self.last = stats;
         Ok(&self.last)
@@ -199,14 +201,14 @@ impl Simulation {
             self.next_frame = 1;
             observer.on_frame(self, 0)?;
         }
-        while self.world.time < end_time - tolerance {
-            self.world.next_stop = Some(end_time.min(self.next_frame as Real * frame_dt));
+        while self.world.clock.time < end_time - tolerance {
+            self.world.clock.next_stop = Some(end_time.min(self.next_frame as Real * frame_dt));
             let result = self.step().map(|_| ());
-            self.world.next_stop = None;
+            self.world.clock.next_stop = None;
             result?;
             summary.add(&self.last);
             observer.on_step(self, &self.last)?;
-            while self.world.time >= self.next_frame as Real * frame_dt - tolerance {
+            while self.world.clock.time >= self.next_frame as Real * frame_dt - tolerance {
                 self.next_frame += 1;
                 observer.on_frame(self, self.next_frame - 1)?;
             }
@@ -234,12 +236,12 @@ impl Simulation {
 
     /// Simulated time (s).
     pub fn time(&self) -> Real {
-        self.world.time
+        self.world.clock.time
     }
 
     /// Steps completed.
     pub fn steps(&self) -> u64 {
-        self.world.step
+        self.world.clock.step
     }
 
     /// Statistics of the last step.
@@ -298,7 +300,7 @@ impl Simulation {
 
     /// Gravity (m/s^2).
     pub fn gravity(&self) -> Vector {
-        self.world.gravity
+        self.world.params.gravity
     }
 }
 

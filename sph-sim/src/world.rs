@@ -8,9 +8,10 @@ use sph_solvers::{
     TimeStepping,
 };
 
-/// Everything the stages of a [`crate::Pipeline`] read and write: particles, the step's
-/// neighbourhood, the solvers and the clock. Fields are public so that user stages can work on
-/// them.
+/// Everything the stages of a [`crate::Pipeline`] read and write, in three parts: the state a
+/// step changes (particles, the step's neighbourhood, the solvers), the read-only step
+/// parameters ([`StepParameters`]) and the [`Clock`]. Fields are public so that user stages can
+/// work on them.
 pub struct World {
     /// Fluid particles.
     pub fluid: FluidParticles,
@@ -26,6 +27,15 @@ pub struct World {
     /// material's viscosity, then an artificial viscosity (empty for inviscid scenes), then
     /// forces of user code pushed here ([`crate::Simulation::add_force`]).
     pub forces: Vec<Box<dyn NonPressureForce>>,
+    /// What the scene fixes for every step; no stage changes it.
+    pub params: StepParameters,
+    /// Time, step number and step size.
+    pub clock: Clock,
+}
+
+/// The parameters of a step that the scene fixes: no stage writes them.
+#[derive(Debug, Clone)]
+pub struct StepParameters {
     /// Time-step control.
     pub time_stepping: TimeStepping,
     /// Gravity / body force per unit mass (m/s^2).
@@ -34,26 +44,32 @@ pub struct World {
     pub gravity_ramp: Real,
     /// Particle radius `r` (m).
     pub particle_radius: Real,
-    /// Kernel.
+    /// Kernel (evaluated by the `kernel` stage, which holds its own copy; here for user code).
     pub kernel: KernelChoice,
     /// Region the fluid must stay in (non-periodic axes only).
     pub domain: Option<Aabb>,
     /// Speed beyond which the run is unstable (m/s).
     pub max_speed: Real,
+}
+
+/// The simulation's clock, and the one message a step leaves for the next.
+#[derive(Debug, Clone, Default)]
+pub struct Clock {
     /// Simulated time at the start of the current step (s).
     pub time: Real,
     /// Number of the current step (from 1 while a step runs; steps completed otherwise).
     pub step: u64,
-    /// Current step size (s): the previous step's until the time-step stage chooses anew.
+    /// Current step size (s): the previous step's until the `time-step` stage chooses anew.
     pub dt: Real,
     /// The step the CFL condition and the pressure solver alone would allow (s), chosen with
-    /// `dt` by the time-step stage; longer than `dt` when a viscous bound is the binding one.
+    /// `dt` by the `time-step` stage; longer than `dt` when a viscous bound is the binding one.
     pub flow_dt: Real,
-    /// Time the current step must not pass (the next frame or the end of the run), if any;
-    /// the adaptive step is shortened to land on it.
+    /// Time the current step must not pass (the next frame or the end of the run), if any,
+    /// set by [`crate::Simulation::run`]; the adaptive step is shortened to land on it.
     pub next_stop: Option<Real>,
-    /// Iterations of the constant-density solve in the previous step (steers the adaptive step
-    /// of iterative solvers).
+    /// Iterations of the constant-density solve in the previous step: written by
+    /// [`crate::Simulation::step`] from the step's statistics, read by the `time-step` stage to
+    /// steer the adaptive step of iterative solvers.
     pub last_pressure_iterations: usize,
 }
 
@@ -81,8 +97,8 @@ impl World {
             ctx: StepContext {
                 neighborhood: &self.neighborhood,
                 boundary: &self.boundary,
-                dt: self.dt,
-                flow_dt: self.flow_dt.max(self.dt),
+                dt: self.clock.dt,
+                flow_dt: self.clock.flow_dt.max(self.clock.dt),
                 body_force,
             },
         }
@@ -90,12 +106,16 @@ impl World {
 
     /// Gravity at the current time, with the ramp applied.
     pub fn current_gravity(&self) -> Vector {
-        if self.gravity_ramp > 0.0 && self.time < self.gravity_ramp {
-            let s =
-                0.5 * (1.0 - (sph_kernels::math::consts::PI * self.time / self.gravity_ramp).cos());
-            self.gravity * s
+        let (gravity, ramp, time) = (
+            self.params.gravity,
+            self.params.gravity_ramp,
+            self.clock.time,
+        );
+        if ramp > 0.0 && time < ramp {
+            let s = 0.5 * (1.0 - (sph_kernels::math::consts::PI * time / ramp).cos());
+            gravity * s
         } else {
-            self.gravity
+            gravity
         }
     }
 

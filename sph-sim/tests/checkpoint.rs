@@ -104,8 +104,8 @@ fn assert_same_state(straight: &Simulation, resumed: &Simulation) {
     assert_eq!(straight.steps(), resumed.steps());
     assert_eq!(straight.time().to_bits(), resumed.time().to_bits(), "time");
     assert_eq!(
-        straight.world().dt.to_bits(),
-        resumed.world().dt.to_bits(),
+        straight.world().clock.dt.to_bits(),
+        resumed.world().clock.dt.to_bits(),
         "step size"
     );
     assert_bitwise_equal(straight.fluid(), resumed.fluid());
@@ -236,8 +236,8 @@ fn file_checkpoint_resumes_frames_where_they_stopped() {
     steps(&mut fresh, 1);
     steps(&mut restored, 1);
     assert_ne!(
-        fresh.world().dt.to_bits(),
-        restored.world().dt.to_bits(),
+        fresh.world().clock.dt.to_bits(),
+        restored.world().clock.dt.to_bits(),
         "the time-step stage's memory changes the next step"
     );
 }

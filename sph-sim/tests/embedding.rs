@@ -139,7 +139,7 @@ fn a_force_added_to_the_list_acts_as_the_stage_after_forces() {
     assert_eq!(staged.fluid().position, listed.fluid().position);
 
     // Its bound, a quarter of the step taken so far, binds the next step.
-    let dt = listed.world().dt;
+    let dt = listed.world().clock.dt;
     let forces = &mut listed.world_mut().forces;
     assert_eq!(forces.last().map(|f| f.name()), Some("push"), "added last");
     *forces.last_mut().expect("the push") = Box::new(PushForce {

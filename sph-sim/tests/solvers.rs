@@ -282,7 +282,7 @@ fn divergence_free_solver_removes_compression_without_adding_energy() {
     let mut sim = prepared(&scene);
     let mut rnd = noise(11);
     set_velocity(&mut sim, |_| 0.05 * Vector::new(rnd(), rnd(), rnd()));
-    sim.world_mut().dt = 1.0e-3;
+    sim.world_mut().clock.dt = 1.0e-3;
     let energy = |sim: &Simulation| {
         let f = sim.fluid();
         (0..f.len())

@@ -52,7 +52,7 @@ impl Stage for MaterialSpeeds {
                 .collect();
             let mean = speeds.iter().sum::<Real>() / speeds.len() as Real;
             stats.record(&Self::speed_column(name), mean as f64);
-            if world.step % 2 == 1 {
+            if world.clock.step % 2 == 1 {
                 stats.record(&Self::count_column(name), speeds.len() as f64);
             }
         }

@@ -71,7 +71,7 @@ fn limit() -> Real {
     sim.step().expect("one tiny step");
     let w = sim.world();
     w.forces[0]
-        .max_time_step(&w.fluid, w.particle_radius)
+        .max_time_step(&w.fluid, w.params.particle_radius)
         .expect("a viscous fluid has a bound")
 }
 

@@ -143,13 +143,16 @@ impl Checkpoint {
         next_frame: usize,
     ) -> Self {
         Self {
-            origin: format!("checkpoint of scene {} at step {}", scene.name, world.step),
+            origin: format!(
+                "checkpoint of scene {} at step {}",
+                scene.name, world.clock.step
+            ),
             scene_json: scene_value(scene).to_string(),
-            step: world.step,
-            time: world.time,
-            dt: world.dt,
-            flow_dt: world.flow_dt,
-            last_pressure_iterations: world.last_pressure_iterations as u64,
+            step: world.clock.step,
+            time: world.clock.time,
+            dt: world.clock.dt,
+            flow_dt: world.clock.flow_dt,
+            last_pressure_iterations: world.clock.last_pressure_iterations as u64,
             next_frame: next_frame as u64,
             fluid: world.fluid.clone(),
             pressure: (
@@ -464,12 +467,12 @@ impl Checkpoint {
             .restore_states(self.stages)
             .map_err(|(what, reason)| invalid(&what, reason))?;
         world.fluid = self.fluid;
-        world.step = self.step;
-        world.time = self.time;
-        world.dt = self.dt;
-        world.flow_dt = self.flow_dt;
-        world.last_pressure_iterations = self.last_pressure_iterations as usize;
-        world.next_stop = None;
+        world.clock.step = self.step;
+        world.clock.time = self.time;
+        world.clock.dt = self.dt;
+        world.clock.flow_dt = self.flow_dt;
+        world.clock.last_pressure_iterations = self.last_pressure_iterations as usize;
+        world.clock.next_stop = None;
         Ok(self.next_frame as usize)
     }
 }

@@ -33,7 +33,7 @@ pub enum Field {
     NeighborLists,
     /// The kernel values and gradients per pair of the neighbour lists.
     KernelCache,
-    /// The step size `world.dt` and `world.flow_dt`.
+    /// The step size `world.clock.dt` and `world.clock.flow_dt`.
     TimeStep,
     /// A named per-particle field of `fluid.scalars`, such as `shear_rate`.
     Scalar(&'static str),

@@ -27,7 +27,7 @@ impl Stage for Advection {
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         use rayon::prelude::*;
-        let dt = world.dt;
+        let dt = world.clock.dt;
         let per = world.neighborhood.periodicity;
         let vel = &world.fluid.velocity;
         world

@@ -38,7 +38,7 @@ impl Stage for BoundaryCorrection {
             moved += world.walls.keep_inside(
                 &mut world.fluid.position,
                 &mut world.fluid.velocity,
-                0.1 * world.particle_radius,
+                0.1 * world.params.particle_radius,
                 h,
             );
         }

@@ -33,7 +33,7 @@ impl Stage for NonPressureForces {
     }
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
-        let fail = solver_failed(world.step, world.time);
+        let fail = solver_failed(world.clock.step, world.clock.time);
         let parts = world.parts();
         sph_solvers::apply_non_pressure_forces(parts.forces, parts.fluid, &parts.ctx).map_err(fail)
     }

@@ -86,7 +86,7 @@ pub(crate) fn call_pressure_solver(
         &sph_solvers::StepContext,
     ) -> Result<sph_solvers::SolveReport, sph_solvers::SolverError>,
 ) -> Result<sph_solvers::SolveReport, SimError> {
-    let fail = solver_failed(world.step, world.time);
+    let fail = solver_failed(world.clock.step, world.clock.time);
     let parts = world.parts();
     call(parts.pressure, parts.fluid, &parts.ctx).map_err(fail)
 }
@@ -107,7 +107,7 @@ pub(crate) fn call_pressure_solver(
 /// | `divergence` | `velocity` (DFSPH), `pressure` (WCSPH): `PressureSolver::correct_divergence` | `density`, `velocity`, ... |
 /// | (`strain-rate`, `rheology`) | field `shear_rate`, then `viscosity` | `velocity`, then `shear_rate` |
 /// | `forces` | `acceleration`: **overwritten** with gravity, then each of `world.forces` added | `velocity`, `viscosity` (what each force `reads`) |
-/// | `time-step` | `dt` (`world.dt`, `world.flow_dt`) | `velocity`, `acceleration` |
+/// | `time-step` | `dt` (`world.clock.dt`, `world.clock.flow_dt`) | `velocity`, `acceleration` |
 /// | `predict` | `velocity += dt * acceleration` | `acceleration` |
 /// | `pressure` | `velocity` (pressure correction), `pressure` | predicted velocities |
 /// | `advect` | `position` | `velocity` |

@@ -42,13 +42,13 @@ impl Stage for NeighborSearch {
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         let h = world.neighborhood.support_radius;
-        let step = world.step;
+        let step = world.clock.step;
         let nerr = |source| SimError::Neighbors { step, source };
         if self.reorder_interval > 0 && (step - 1).is_multiple_of(self.reorder_interval as u64) {
             let perm = morton_permutation(&world.fluid.position, h);
             world
                 .reorder_fluid(&perm)
-                .map_err(solver_failed(step, world.time))?;
+                .map_err(solver_failed(step, world.clock.time))?;
         }
         let periodicity = world.neighborhood.periodicity;
         match &mut self.fluid_grid {

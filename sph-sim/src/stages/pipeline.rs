@@ -200,7 +200,7 @@ impl Pipeline {
 
 /// The error `error` of the stage `name`, with the step and time of `world`.
 fn at_step(error: SimError, name: &'static str, world: &World) -> SimError {
-    let (step, time) = (world.step, world.time as f64);
+    let (step, time) = (world.clock.step, world.clock.time as f64);
     match error {
         SimError::Stage { stage, source, .. } => SimError::Stage {
             stage,

@@ -36,7 +36,7 @@ impl Stage for VelocityPrediction {
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         use rayon::prelude::*;
-        let dt = world.dt;
+        let dt = world.clock.dt;
         let acc = &world.fluid.acceleration;
         world
             .fluid
@@ -45,7 +45,7 @@ impl Stage for VelocityPrediction {
             .zip(acc.par_iter())
             .with_min_len(parallel::CHUNK)
             .for_each(|(v, a)| *v += dt * *a);
-        let fail = solver_failed(world.step, world.time);
+        let fail = solver_failed(world.clock.step, world.clock.time);
         let parts = world.parts();
         for force in parts.forces {
             force

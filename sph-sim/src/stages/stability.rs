@@ -27,9 +27,9 @@ impl Stage for StabilityCheck {
     fn run(&mut self, world: &mut World, stats: &mut StepStats) -> Result<(), SimError> {
         use rayon::prelude::*;
         let f = &world.fluid;
-        let limit = world.max_speed;
+        let limit = world.params.max_speed;
         let per = world.neighborhood.periodicity;
-        let domain = world.domain;
+        let domain = world.params.domain;
         let problem = (0..f.len()).into_par_iter().find_first(|&i| {
             let (x, v) = (f.position[i], f.velocity[i]);
             !x.is_finite()
@@ -52,8 +52,8 @@ impl Stage for StabilityCheck {
                 format!("left the domain at {x}")
             };
             return Err(InstabilityError {
-                step: world.step,
-                time: world.time as f64,
+                step: world.clock.step,
+                time: world.clock.time as f64,
                 particle: f.id[i],
                 reason,
             }

@@ -58,17 +58,17 @@ impl Stage for TimeStepSelection {
         let dt_prev = if self.chosen > 0.0 {
             self.chosen
         } else {
-            world.dt
+            world.clock.dt
         };
         let v_max = parallel::max_of(f.len(), |i| {
             (f.velocity[i] + dt_prev * f.acceleration[i]).length()
         });
-        let r = world.particle_radius;
+        let r = world.params.particle_radius;
         let bounds = std::iter::once(world.pressure.max_time_step(r))
             .chain(sph_solvers::force_time_step_bounds(&world.forces, f, r));
-        let steer = match world.time_stepping {
-            sph_solvers::TimeStepping::Adaptive { .. } if world.step > 1 => {
-                let it = world.last_pressure_iterations;
+        let steer = match world.params.time_stepping {
+            sph_solvers::TimeStepping::Adaptive { .. } if world.clock.step > 1 => {
+                let it = world.clock.last_pressure_iterations;
                 if it > Self::MAX_ITERATIONS {
                     Some(0.8 * dt_prev)
                 } else if it < Self::MIN_ITERATIONS {
@@ -81,30 +81,32 @@ impl Stage for TimeStepSelection {
             _ => None,
         };
         let pressure_bound = world.pressure.max_time_step(r);
-        world.dt = world
+        world.clock.dt = world
+            .params
             .time_stepping
             .select(v_max, r, bounds.chain([steer]))
-            .map_err(solver_failed(world.step, world.time))?;
-        world.flow_dt = world
+            .map_err(solver_failed(world.clock.step, world.clock.time))?;
+        world.clock.flow_dt = world
+            .params
             .time_stepping
             .select(v_max, r, [pressure_bound, steer])
-            .unwrap_or(world.dt)
-            .max(world.dt);
-        self.chosen = world.dt;
+            .unwrap_or(world.clock.dt)
+            .max(world.clock.dt);
+        self.chosen = world.clock.dt;
         // Land on the next frame or the end of the run rather than step past it (adaptive
         // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
         // into the step before, so no sliver steps arise.
         if let (sph_solvers::TimeStepping::Adaptive { .. }, Some(stop)) =
-            (world.time_stepping, world.next_stop)
+            (world.params.time_stepping, world.clock.next_stop)
         {
-            let remaining = stop - world.time;
-            if remaining > 0.0 && remaining < 1.01 * world.dt {
-                world.dt = remaining;
-            } else if remaining > 0.0 && remaining < 2.0 * world.dt {
-                world.dt = 0.5 * remaining;
+            let remaining = stop - world.clock.time;
+            if remaining > 0.0 && remaining < 1.01 * world.clock.dt {
+                world.clock.dt = remaining;
+            } else if remaining > 0.0 && remaining < 2.0 * world.clock.dt {
+                world.clock.dt = 0.5 * remaining;
             }
         }
-        stats.dt = world.dt;
+        stats.dt = world.clock.dt;
         Ok(())
     }
 }
