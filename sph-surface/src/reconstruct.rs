@@ -55,6 +55,10 @@ pub fn reconstruct(
     parameters.iso_surface_threshold = settings.iso_threshold;
     // Vectorisation is for single precision only.
     parameters.enable_simd = false;
+    // splashsurf_lib's parallel path stitches its subdomains in an order that depends on the
+    // threads (the mesh then differs with the thread count); the sequential one is the same
+    // on every run, as the project's results must be.
+    parameters.enable_multi_threading = false;
     parameters.spatial_decomposition = SpatialDecomposition::default();
     let points: Vec<Vector3<f64>> = positions
         .iter()
