@@ -55,39 +55,47 @@ pub fn reconstruct(
     parameters.iso_surface_threshold = settings.iso_threshold;
     // Vectorisation is for single precision only.
     parameters.enable_simd = false;
-    // splashsurf_lib's parallel path stitches its subdomains in an order that depends on the
-    // threads (the mesh then differs with the thread count); the sequential one is the same
-    // on every run, as the project's results must be.
     parameters.enable_multi_threading = false;
     parameters.spatial_decomposition = SpatialDecomposition::default();
     let points: Vec<Vector3<f64>> = positions
         .iter()
         .map(|p| Vector3::new(p[0], p[1], p[2]))
         .collect();
-    let surface =
-        splashsurf_lib::reconstruct_surface::<i64, f64>(&points, &parameters).map_err(|e| {
-            SurfaceError::Reconstruction {
+    // splashsurf_lib's parallel parts (the reconstruction's subdomains, the smoothing, the
+    // vertex normals) sum in an order that depends on the threads; in a pool of one thread
+    // the mesh is the same on every run, as the project's results must be.
+    let sequential = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| SurfaceError::Reconstruction {
+            origin: origin.to_string(),
+            source: Box::new(e),
+        })?;
+    let (mesh, normals) = sequential.install(|| {
+        let surface = splashsurf_lib::reconstruct_surface::<i64, f64>(&points, &parameters)
+            .map_err(|e| SurfaceError::Reconstruction {
                 origin: origin.to_string(),
                 source: Box::new(e),
-            }
-        })?;
-    let mut mesh = surface.mesh;
-    if settings.smoothing_iterations > 0 {
-        let connectivity = mesh.vertex_vertex_connectivity();
-        let weights = vec![1.0; mesh.vertices.len()];
-        par_laplacian_smoothing_inplace(
-            &mut mesh,
-            &connectivity,
-            settings.smoothing_iterations as usize,
-            crate::settings::SMOOTHING_WEIGHT,
-            &weights,
-        );
-    }
-    let normals = mesh
-        .vertex_normals()
-        .iter()
-        .map(|n| [n.x, n.y, n.z])
-        .collect();
+            })?;
+        let mut mesh = surface.mesh;
+        if settings.smoothing_iterations > 0 {
+            let connectivity = mesh.vertex_vertex_connectivity();
+            let weights = vec![1.0; mesh.vertices.len()];
+            par_laplacian_smoothing_inplace(
+                &mut mesh,
+                &connectivity,
+                settings.smoothing_iterations as usize,
+                crate::settings::SMOOTHING_WEIGHT,
+                &weights,
+            );
+        }
+        let normals: Vec<[f64; 3]> = mesh
+            .vertex_normals()
+            .iter()
+            .map(|n| [n.x, n.y, n.z])
+            .collect();
+        Ok::<_, SurfaceError>((mesh, normals))
+    })?;
     let vertices: Vec<[f64; 3]> = mesh.vertices.iter().map(|v| [v.x, v.y, v.z]).collect();
     let columns: Vec<&[f64]> = fields.iter().map(|(_, v)| *v).collect();
     let values = interpolate_fields(
