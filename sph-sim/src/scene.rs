@@ -461,9 +461,9 @@ pub enum WallCondition {
 
 /// Pair mean of the viscosity, for fluids whose viscosity varies from particle to particle.
 ///
-/// Harmonic is the default, chosen by the channel flows of VALIDATION.md section 3: at 20
-/// particles across, the steady profile error of the Cross channel is 0.18% with it against
-/// 0.65% with the arithmetic mean, of the power-law channel (`n = 0.5`) 0.68% against 1.33%,
+/// Used by the Laplacian operator. Harmonic is the default, chosen by the channel flows of
+/// VALIDATION.md section 3 run with that operator: at 20 particles across, the steady profile
+/// error of the Cross channel is 0.18% with it against 0.65% with the arithmetic mean, of the power-law channel (`n = 0.5`) 0.68% against 1.33%,
 /// of the Bingham channel 0.29% against 1.15%; only the thickening power law (`n = 1.5`) is
 /// slightly worse with it, 0.50% against 0.41%. Shear stress passes from layer to layer in
 /// series, and the viscosity of two layers in series is their harmonic mean. Both are equal
@@ -478,19 +478,42 @@ pub enum ViscosityMean {
     Harmonic,
 }
 
+/// The discrete viscous operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityOperator {
+    /// [`ViscosityOperator::Stress`] when a material's viscosity depends on the shear rate (it
+    /// then varies from particle to particle, and only the stress form keeps angular momentum),
+    /// [`ViscosityOperator::Laplacian`] otherwise.
+    #[default]
+    Auto,
+    /// Morris's Laplacian, normalised on the particle lattice (`sph_solvers::ExplicitViscosity`):
+    /// the most accurate in channel flow; angular momentum is conserved only on a symmetric
+    /// neighbourhood.
+    Laplacian,
+    /// The divergence of the stress `2 mu D` from corrected velocity gradients
+    /// (`sph_solvers::StressViscosity`): conserves angular momentum to round-off however the
+    /// viscosity varies; uses no pair mean.
+    Stress,
+}
+
 /// Viscosity solver settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ViscosityConfig {
+    /// The discrete operator.
+    #[serde(default)]
+    pub operator: ViscosityOperator,
     /// Wall condition.
     #[serde(default)]
     pub wall: WallCondition,
-    /// Pair mean.
+    /// Pair mean of the Laplacian operator (the stress operator uses each particle's own
+    /// viscosity).
     #[serde(default)]
     pub mean: ViscosityMean,
     /// Fraction of the explicit viscosity's stability limit `2 / lambda_max` that the time
     /// step may use (`lambda_max` the largest eigenvalue of the viscosity operator, estimated
-    /// every step; see `sph_solvers::ExplicitViscosity`).
+    /// every step; see `sph_solvers::ExplicitViscosity` and `sph_solvers::StressViscosity`).
     #[serde(default = "default_viscous_cfl")]
     pub cfl: Real,
     /// Monaghan artificial viscosity on top of the material viscosity (none by default).
@@ -518,6 +541,7 @@ fn default_viscous_cfl() -> Real {
 impl Default for ViscosityConfig {
     fn default() -> Self {
         Self {
+            operator: ViscosityOperator::Auto,
             wall: WallCondition::NoSlip,
             mean: ViscosityMean::Harmonic,
             cfl: default_viscous_cfl(),

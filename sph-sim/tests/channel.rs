@@ -5,24 +5,35 @@
 //!   two viscous times `2 L^2 / nu`.
 //! - Poiseuille start-up (Morris, Fox & Zhu 1997: `L = 1 mm`, `nu = 1e-6`, `F = 2e-4`):
 //!   relative L2 of the profile `<= 3%` at `t = 0.0225, 0.045, 0.1125 L^2/nu` and `<= 1%` at
-//!   `t = 1 L^2/nu` (steady to 5e-5).
+//!   `t = 1 L^2/nu` (steady to 5e-5), and at 20 across also at `3 L^2/nu`.
 //! - Couette start-up (lid at `v0 = 2.5e-5 m/s`): the same times and tolerances.
 //!
-//! Each case runs with DFSPH and with WCSPH, at 20 and 40 particles across the channel; the
+//! Each case runs with DFSPH and with WCSPH, with the Laplacian (the default for a constant
+//! viscosity) and with the stress operator (the default for a shear-dependent one), at 20 and
+//! 40 particles across the channel; the
 //! largest error over the sample times must fall with resolution (the observed order is
 //! printed: about 2 for both flows). The steady Couette profile is linear, which the operator
 //! reproduces exactly, so its steady error is at round-off and time-integration level.
 
 use sph_sim::analytic::{couette_velocity, poiseuille_velocity};
-use sph_sim::scene::{Boundary, MovingFace, PressureConfig, Scene, ViscosityConfig, WallCondition};
+use sph_sim::scene::{
+    Boundary, MovingFace, PressureConfig, Scene, ViscosityConfig, ViscosityOperator, WallCondition,
+};
 use sph_sim::{Material, Real, Simulation};
 
 const L: Real = 1.0e-3;
 const NU: Real = 1.0e-6;
 const F: Real = 2.0e-4;
 const V0: Real = 2.5e-5;
-/// Sample times in units of `L^2 / nu` (1 s here).
-const TIMES: [Real; 4] = [0.0225, 0.045, 0.1125, 1.0];
+/// Sample times in units of `L^2 / nu` (1 s here). The last two are steady; the last one, run
+/// at 20 particles across, shows a mode that grows once the flow is developed (the stress
+/// operator's alternating row mode, without its stabilisation, takes the Poiseuille error from
+/// 0.36% at 1 to 5.9% at 3).
+const TIMES: [Real; 5] = [0.0225, 0.045, 0.1125, 1.0, 3.0];
+/// Index of the first steady time of `TIMES`.
+const STEADY: usize = 3;
+/// Index of the late time of `TIMES`.
+const LATE: usize = 4;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Flow {
@@ -132,24 +143,29 @@ fn profile_errors_at(
     (errors, transverse)
 }
 
-fn check(flow: Flow, wcsph: bool) {
+fn check(flow: Flow, wcsph: bool, operator: ViscosityOperator) {
     let solver = if wcsph { "WCSPH" } else { "DFSPH" };
+    let solver = format!("{solver}, {operator:?}");
     let mut largest = Vec::new();
     for n in [20, 40] {
-        let scene = channel(flow, n, L, wcsph);
-        let (errors, transverse) = profile_errors(&scene, flow, L, &TIMES);
+        let mut scene = channel(flow, n, L, wcsph);
+        scene.viscosity.operator = operator;
+        // The late time at the coarse resolution only: the finer run costs eight times more
+        // per viscous time.
+        let times = if n == 20 { &TIMES[..] } else { &TIMES[..LATE] };
+        let (errors, transverse) = profile_errors(&scene, flow, L, times);
         println!(
-            "{flow:?} {solver} {n} across: relative L2 at t = {TIMES:?} L^2/nu: {errors:.5?}, \
+            "{flow:?} {solver} {n} across: relative L2 at t = {times:?} L^2/nu: {errors:.5?}, \
              largest transverse speed {transverse:.2e} m/s"
         );
-        for (k, (&t, &e)) in TIMES.iter().zip(&errors).enumerate() {
-            let tolerance = if k == TIMES.len() - 1 { 0.01 } else { 0.03 };
+        for (k, (&t, &e)) in times.iter().zip(&errors).enumerate() {
+            let tolerance = if k >= STEADY { 0.01 } else { 0.03 };
             assert!(
                 e <= tolerance,
                 "{flow:?} {solver} n = {n}, t = {t} L^2/nu: error {e} above {tolerance}"
             );
         }
-        largest.push(errors.iter().copied().fold(0.0, Real::max));
+        largest.push(errors[..LATE].iter().copied().fold(0.0, Real::max));
     }
     let order = (largest[0] / largest[1]).log2();
     println!("{flow:?} {solver}: observed order of the largest error: {order:.2}");
@@ -161,22 +177,42 @@ fn check(flow: Flow, wcsph: bool) {
 
 #[test]
 fn poiseuille_dfsph() {
-    check(Flow::Poiseuille, false);
+    check(Flow::Poiseuille, false, ViscosityOperator::Laplacian);
 }
 
 #[test]
 fn poiseuille_wcsph() {
-    check(Flow::Poiseuille, true);
+    check(Flow::Poiseuille, true, ViscosityOperator::Laplacian);
 }
 
 #[test]
 fn couette_dfsph() {
-    check(Flow::Couette, false);
+    check(Flow::Couette, false, ViscosityOperator::Laplacian);
 }
 
 #[test]
 fn couette_wcsph() {
-    check(Flow::Couette, true);
+    check(Flow::Couette, true, ViscosityOperator::Laplacian);
+}
+
+#[test]
+fn poiseuille_stress_dfsph() {
+    check(Flow::Poiseuille, false, ViscosityOperator::Stress);
+}
+
+#[test]
+fn poiseuille_stress_wcsph() {
+    check(Flow::Poiseuille, true, ViscosityOperator::Stress);
+}
+
+#[test]
+fn couette_stress_dfsph() {
+    check(Flow::Couette, false, ViscosityOperator::Stress);
+}
+
+#[test]
+fn couette_stress_wcsph() {
+    check(Flow::Couette, true, ViscosityOperator::Stress);
 }
 
 /// Free-slip faces: every particle follows `u = F t` within 1% for two viscous times.
@@ -232,7 +268,7 @@ fn poiseuille_off_lattice() {
             "Poiseuille {solver} off the lattice: relative L2 at t = {TIMES:?} L^2/nu: {errors:.5?}"
         );
         for (k, &e) in errors.iter().enumerate() {
-            let tolerance = if k == TIMES.len() - 1 { 0.01 } else { 0.03 };
+            let tolerance = if k >= STEADY { 0.01 } else { 0.03 };
             assert!(
                 e <= tolerance,
                 "{solver} t = {} L^2/nu: error {e}",

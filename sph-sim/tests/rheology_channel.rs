@@ -2,7 +2,9 @@
 //! `L = 2b = 1 mm` between no-slip container faces, periodic in x and z, body force
 //! `F = 2e-4 m/s^2`, started from rest, against the steady solution of the same model
 //! (`sph_rheology::channel::SteadyChannel`: `nu(g) g = F |y|` solved for the shear rate and
-//! integrated), with DFSPH and with WCSPH, each at 20 and 30 particles across.
+//! integrated), with DFSPH and with WCSPH, each at 20 and 30 particles across, with the
+//! scene's automatic viscous operator (the stress divergence, for a shear-dependent viscosity);
+//! the Cross channel also with the Laplacian, which a scene may name instead.
 //!
 //! - Power law, `n = 0.5` and `n = 1.5` (viscosity `1e-6 m^2/s` at the wall): relative L2 of
 //!   the profile `<= 3%`; the closed form of the unbounded law is printed beside it (the
@@ -26,7 +28,7 @@ use sph_rheology::channel::{SteadyChannel, bingham_plug_half_width, power_law_ve
 use sph_rheology::{
     CarreauConfig, CrossConfig, HerschelBulkleyConfig, PowerLawConfig, RheologyConfig, Units,
 };
-use sph_sim::scene::{Boundary, PressureConfig, Scene};
+use sph_sim::scene::{Boundary, PressureConfig, Scene, ViscosityOperator};
 use sph_sim::{Material, Real, Simulation};
 
 const L: Real = 1.0e-3;
@@ -92,7 +94,13 @@ fn bingham() -> RheologyConfig {
     })
 }
 
-fn channel(rheology: &RheologyConfig, n: usize, wcsph: bool, end: Real) -> Scene {
+fn channel(
+    rheology: &RheologyConfig,
+    n: usize,
+    wcsph: bool,
+    end: Real,
+    operator: ViscosityOperator,
+) -> Scene {
     let dx = L / n as Real;
     let max = [6.3 * dx, L, 4.2 * dx];
     let mut scene = Scene::builder("rheology-channel")
@@ -114,6 +122,7 @@ fn channel(rheology: &RheologyConfig, n: usize, wcsph: bool, end: Real) -> Scene
     if wcsph {
         scene.pressure = PressureConfig::wcsph(1.0e-3);
     }
+    scene.viscosity.operator = operator;
     scene
 }
 
@@ -130,10 +139,16 @@ struct Outcome {
     max_speed: Real,
 }
 
-fn run(rheology: &RheologyConfig, n: usize, wcsph: bool, end: Real) -> Outcome {
+fn run(
+    rheology: &RheologyConfig,
+    n: usize,
+    wcsph: bool,
+    end: Real,
+    operator: ViscosityOperator,
+) -> Outcome {
     let model = rheology.build(RHO).expect("model");
     let reference = SteadyChannel::new(model.as_ref(), B, F).expect("reference");
-    let scene = channel(rheology, n, wcsph, end);
+    let scene = channel(rheology, n, wcsph, end, operator);
     let dx = L / n as Real;
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let mut l2 = [0.0; 2];
@@ -197,7 +212,7 @@ fn check_power_law(n: Real, wcsph: bool) {
         100.0 * (reference.max_velocity() / closed - 1.0)
     );
     for across in RESOLUTIONS {
-        let o = run(&rheology, across, wcsph, 2.0);
+        let o = run(&rheology, across, wcsph, 2.0, ViscosityOperator::Auto);
         println!(
             "power law n = {n}, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; \
              flow rate {:.4}, wall-row shear rate {:.4}",
@@ -233,10 +248,16 @@ fn power_law_thickening_n_1_5_wcsph() {
 }
 
 fn check_cross(wcsph: bool) {
-    check_transition("Cross", cross(), CROSS_K, wcsph);
+    check_transition("Cross", cross(), CROSS_K, wcsph, ViscosityOperator::Auto);
 }
 
-fn check_transition(name: &str, rheology: RheologyConfig, k: Real, wcsph: bool) {
+fn check_transition(
+    name: &str,
+    rheology: RheologyConfig,
+    k: Real,
+    wcsph: bool,
+    operator: ViscosityOperator,
+) {
     let model = rheology.build(RHO).expect("model");
     let reference = SteadyChannel::new(model.as_ref(), B, F).expect("reference");
     println!(
@@ -245,10 +266,10 @@ fn check_transition(name: &str, rheology: RheologyConfig, k: Real, wcsph: bool) 
         model.viscosity(reference.wall_shear_rate())
     );
     for across in RESOLUTIONS {
-        let o = run(&rheology, across, wcsph, 2.0);
+        let o = run(&rheology, across, wcsph, 2.0, operator);
         println!(
-            "{name}, {} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; flow rate \
-             {:.4}, wall-row shear rate {:.4}",
+            "{name}, {} {operator:?} {across} across: relative L2 {:.4} at 1.5 s, {:.4} at 2 s; \
+             flow rate {:.4}, wall-row shear rate {:.4}",
             solver(wcsph),
             o.l2[0],
             o.l2[1],
@@ -276,14 +297,39 @@ fn cross_across_its_transition_wcsph() {
     check_cross(true);
 }
 
+/// The Laplacian operator, which a scene may name instead of the automatic stress operator,
+/// with the pair mean of the viscosity it uses (harmonic).
+#[test]
+fn cross_across_its_transition_laplacian_dfsph() {
+    check_transition(
+        "Cross",
+        cross(),
+        CROSS_K,
+        false,
+        ViscosityOperator::Laplacian,
+    );
+}
+
 #[test]
 fn carreau_across_its_transition_dfsph() {
-    check_transition("Carreau", carreau(), CARREAU_K, false);
+    check_transition(
+        "Carreau",
+        carreau(),
+        CARREAU_K,
+        false,
+        ViscosityOperator::Auto,
+    );
 }
 
 #[test]
 fn carreau_across_its_transition_wcsph() {
-    check_transition("Carreau", carreau(), CARREAU_K, true);
+    check_transition(
+        "Carreau",
+        carreau(),
+        CARREAU_K,
+        true,
+        ViscosityOperator::Auto,
+    );
 }
 
 fn check_bingham(wcsph: bool) {
@@ -299,7 +345,7 @@ fn check_bingham(wcsph: bool) {
         plug(reference.max_velocity()) / B
     );
     for across in RESOLUTIONS {
-        let o = run(&rheology, across, wcsph, 2.0);
+        let o = run(&rheology, across, wcsph, 2.0, ViscosityOperator::Auto);
         let measured = plug(o.max_speed);
         println!(
             "Bingham, {} {across} across: plug half-width {:.4} b ({:+.2}% of the closed \

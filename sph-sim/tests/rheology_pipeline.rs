@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)] // parallel arrays of one particle set
 
 use sph_rheology::{CrossConfig, PowerLawConfig, RheologyConfig, Units};
-use sph_sim::scene::Scene;
+use sph_sim::scene::{Scene, ViscosityOperator};
 use sph_sim::stages::{NonPressureForces, PressureStart, Rheology, StrainRate};
 use sph_sim::{Material, Real, Recorder, Simulation, Vector};
 
@@ -47,6 +47,8 @@ fn newtonian_scenes_assemble_no_rheology_stages() {
     assert!(!names.contains(&StrainRate::NAME), "{names:?}");
     assert!(!names.contains(&Rheology::NAME), "{names:?}");
     assert!(sim.tracked_materials().is_empty());
+    // A constant viscosity keeps the Laplacian, the most accurate operator for it.
+    assert_eq!(sim.world().forces[0].name(), "explicit");
     // A model at its exact Newtonian limit is a constant viscosity too.
     let sim = Simulation::new(&tank(vec![Material::non_newtonian(
         "c",
@@ -78,6 +80,13 @@ fn shear_dependent_scenes_compute_viscosity_after_the_divergence_solve() {
         "{names:?}"
     );
     assert_eq!(sim.tracked_materials(), ["water", "paint"]);
+    // A viscosity that varies per particle gets the operator that conserves angular momentum,
+    // unless the scene names one.
+    assert_eq!(sim.world().forces[0].name(), "stress");
+    let mut laplacian = scene.clone();
+    laplacian.viscosity.operator = ViscosityOperator::Laplacian;
+    let sim_l = Simulation::new(&laplacian).expect("valid");
+    assert_eq!(sim_l.world().forces[0].name(), "explicit");
     // Particles start at their model's viscosity at rest.
     let f = sim.fluid();
     let paint = (0..f.len()).find(|&i| f.material[i] == 1).expect("paint");
@@ -93,8 +102,13 @@ fn the_viscous_step_is_sized_for_the_largest_viscosity_the_model_reaches() {
         1000.0,
         cross_between(2.0, 0.2, 1.0, -2.0),
     )]);
-    let newtonian_high = tank(vec![Material::newtonian("thick", 1000.0, 2.0)]);
-    let newtonian_low = tank(vec![Material::newtonian("thick", 1000.0, 0.2)]);
+    // The Newtonian references with the operator the Cross fluid gets (the stress divergence).
+    let with_stress = |mut scene: Scene| {
+        scene.viscosity.operator = ViscosityOperator::Stress;
+        scene
+    };
+    let newtonian_high = with_stress(tank(vec![Material::newtonian("thick", 1000.0, 2.0)]));
+    let newtonian_low = with_stress(tank(vec![Material::newtonian("thick", 1000.0, 0.2)]));
     let dt = |scene: &Scene| {
         let mut sim = Simulation::new(scene).expect("valid");
         sim.step().expect("step").dt
@@ -182,12 +196,19 @@ fn a_run_writes_viscosity_shear_rate_and_material() {
 /// A free blob (no walls, no gravity) with a random velocity field and a Cross fluid, so that
 /// the viscosity varies per particle and in time: the viscous and pressure forces are pairwise
 /// antisymmetric, so the total momentum stays constant to round-off over the steps.
-/// The angular momentum of the normalised Morris operator is printed: its pair force is along
-/// `v_ij`, not `x_ij`, so it is conserved only as far as the neighbourhoods are symmetric
-/// (ARCHITECTURE.md, "The viscosity operator").
+/// With the scene's operator (the stress divergence, chosen for a shear-dependent viscosity) the
+/// angular momentum is conserved to round-off as well. With the normalised Morris Laplacian it
+/// is only printed: its pair force is along `v_ij`, not `x_ij`, so it is conserved only as far
+/// as the neighbourhoods are symmetric (ARCHITECTURE.md, "The viscosity operator").
 #[test]
 fn a_free_blob_with_varying_viscosity_keeps_its_momentum() {
-    let scene = Scene::builder("blob")
+    for operator in [ViscosityOperator::Laplacian, ViscosityOperator::Auto] {
+        free_blob(operator);
+    }
+}
+
+fn free_blob(operator: ViscosityOperator) {
+    let mut scene = Scene::builder("blob")
         .particle_radius(0.01)
         .gravity([0.0; 3])
         .material(Material::non_newtonian(
@@ -199,6 +220,7 @@ fn a_free_blob_with_varying_viscosity_keeps_its_momentum() {
         .end_time(1.0)
         .build()
         .expect("valid");
+    scene.viscosity.operator = operator;
     let mut sim = Simulation::new(&scene).expect("valid");
     let mut state: u64 = 12345;
     let mut rnd = move || {
@@ -236,15 +258,26 @@ fn a_free_blob_with_varying_viscosity_keeps_its_momentum() {
             .fold((Real::MAX, Real::MIN), |(a, b), &v| (a.min(v), b.max(v)));
         hi / lo
     };
+    let kinetic = |sim: &Simulation| sim.fluid().kinetic_energy();
     println!(
-        "free blob, 20 steps, viscosity spread x{spread:.2}: |dP| / sum m|v| = {:.2e}, |dL| / \
-         (sum m|v| * 0.1 m) = {:.2e}",
+        "free blob, {operator:?}, 20 steps, viscosity spread x{spread:.2}: |dP| / sum m|v| = \
+         {:.2e}, |dL| / (sum m|v| * 0.1 m) = {:.2e}, kinetic energy {:.3e} J",
         (p1 - p0).length() / scale,
-        (l1 - l0).length() / (scale * 0.1)
+        (l1 - l0).length() / (scale * 0.1),
+        kinetic(&sim)
     );
     assert!(
         spread > 1.5,
         "the viscosity must vary per particle: x{spread}"
     );
-    assert!((p1 - p0).length() <= 1e-12 * scale, "momentum {p0} -> {p1}");
+    assert!(
+        (p1 - p0).length() <= 1e-12 * scale,
+        "{operator:?}: momentum {p0} -> {p1}"
+    );
+    if operator != ViscosityOperator::Laplacian {
+        assert!(
+            (l1 - l0).length() <= 1e-12 * scale * 0.1,
+            "{operator:?}: angular momentum {l0} -> {l1}"
+        );
+    }
 }

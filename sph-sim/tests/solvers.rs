@@ -11,7 +11,9 @@ use common::{prepared, set_velocity};
 
 use sph_sim::scene::{PressureConfig, Scene};
 use sph_sim::{Material, Real, Simulation, Vector};
-use sph_solvers::{ArtificialViscosity, ExplicitViscosity, NonPressureForce, WallFriction};
+use sph_solvers::{
+    ArtificialViscosity, ExplicitViscosity, NonPressureForce, StressViscosity, WallFriction,
+};
 
 const L: Real = 0.2;
 const R: Real = 0.005;
@@ -30,6 +32,17 @@ fn periodic_cube() -> Scene {
         .end_time(1.0)
         .build()
         .expect("valid scene")
+}
+
+/// The viscous operators the tests compare.
+#[derive(Clone, Copy)]
+enum Operator {
+    /// The scene's: Morris's Laplacian normalised on the lattice.
+    Normalised,
+    /// Morris's Laplacian as published.
+    Morris,
+    /// The divergence of the stress from corrected velocity gradients.
+    Stress,
 }
 
 /// Calls `solver.add_acceleration` with accelerations zeroed first, returns them.
@@ -62,9 +75,9 @@ fn noise(seed: u64) -> impl FnMut() -> Real {
 /// `stretch` spacings longer than whole multiples (the sampler then stretches the spacing per
 /// axis to fill it): the largest relative error of `a / nu` over the particles farther than
 /// twice the support from the block's faces (whose neighbours all have full neighbourhoods,
-/// hence the rest density). `normalised` selects the operator the scene builds (normalised on
-/// the block's lattice) or Morris's original one.
-fn quadratic_shear_error(ratio: Real, r: Real, stretch: [Real; 3], normalised: bool) -> Real {
+/// hence the rest density; three times for the stress divergence). `operator` selects the operator the scene builds (normalised on
+/// the block's lattice), Morris's original one or the stress divergence.
+fn quadratic_shear_error(ratio: Real, r: Real, stretch: [Real; 3], operator: Operator) -> Real {
     let dx = 2.0 * r;
     let cells = (8.0 * ratio).ceil() + 6.0;
     let block = stretch.map(|s| (cells + s) * dx);
@@ -85,19 +98,29 @@ fn quadratic_shear_error(ratio: Real, r: Real, stretch: [Real; 3], normalised: b
     let mut sim = prepared(&scene);
     set_velocity(&mut sim, |x| Vector::new(x.y * x.y, 0.0, 0.0));
     let mut solvers = std::mem::take(&mut sim.world_mut().forces);
-    let a = if normalised {
-        viscous_acceleration(&mut sim, solvers[0].as_mut())
-    } else {
-        viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip))
+    let a = match operator {
+        Operator::Normalised => viscous_acceleration(&mut sim, solvers[0].as_mut()),
+        Operator::Morris => {
+            viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip))
+        }
+        Operator::Stress => {
+            viscous_acceleration(&mut sim, &mut StressViscosity::new(WallFriction::NoSlip))
+        }
     };
     sim.world_mut().forces = std::mem::take(&mut solvers);
     let f = sim.fluid();
     let exact = Vector::new(2.0 * nu, 0.0, 0.0);
+    // The stress divergence reads the gradients of the neighbours, which read the volumes of
+    // theirs: three supports from a face, every volume is the rest volume.
+    let margin = match operator {
+        Operator::Stress => 3.0 * h,
+        Operator::Normalised | Operator::Morris => 2.0 * h,
+    };
     let mut worst: Real = 0.0;
     let mut checked = 0;
     for i in 0..f.len() {
         let p = f.position[i];
-        if (0..3).all(|k| p[k] > 2.0 * h && p[k] < block[k] - 2.0 * h) {
+        if (0..3).all(|k| p[k] > margin && p[k] < block[k] - margin) {
             worst = worst.max((a[i] - exact).length() / exact.length());
             checked += 1;
         }
@@ -123,8 +146,8 @@ fn explicit_viscosity_is_exact_on_a_quadratic_shear_flow() {
         (2.0, 0.005, [0.3, 0.45, 0.0]),
         (2.0, 0.0013, [0.0, 0.4, 0.35]),
     ] {
-        let error = quadratic_shear_error(ratio, r, stretch, true);
-        let original = quadratic_shear_error(ratio, r, stretch, false);
+        let error = quadratic_shear_error(ratio, r, stretch, Operator::Normalised);
+        let original = quadratic_shear_error(ratio, r, stretch, Operator::Morris);
         println!(
             "support {ratio} dx, r = {r} m, stretch {stretch:?}: Laplacian of u_x = y^2, \
              largest relative error {error:.2e} (Morris without normalisation: {original:.4})"
@@ -136,8 +159,102 @@ fn explicit_viscosity_is_exact_on_a_quadratic_shear_flow() {
     }
 }
 
+/// The stress divergence needs no normalisation: it is exact for quadratic velocity fields on
+/// the lattice (the corrected gradient is exact there for linear and, by symmetry, quadratic
+/// fields, and the divergence of the linear stress is exact), on the same supports, scales and
+/// stretched blocks as the Laplacian above.
+#[test]
+fn stress_viscosity_is_exact_on_a_quadratic_shear_flow() {
+    for (ratio, r, stretch) in [
+        (2.0, 0.005, [0.0; 3]),
+        (2.0, 0.37, [0.0; 3]),
+        (2.3, 0.0061, [0.0; 3]),
+        (3.0, 0.005, [0.0; 3]),
+        (2.0, 0.0013, [0.0, 0.4, 0.35]),
+    ] {
+        let error = quadratic_shear_error(ratio, r, stretch, Operator::Stress);
+        println!(
+            "support {ratio} dx, r = {r} m, stretch {stretch:?}: stress divergence of u_x = y^2, \
+             largest relative error {error:.2e}"
+        );
+        assert!(
+            error <= 1e-9,
+            "support {ratio}, r = {r}, stretch {stretch:?}: relative error {error}"
+        );
+    }
+}
+
+/// The periodic cube at support `ratio` spacings, its particles moved by up to `jitter`
+/// spacings (wrapped into the cell), with viscosity `1e-3 m^2/s`: the largest eigenvalue of the
+/// stress operator by power iteration over `StressViscosity::largest_diagonal` (the diagonal
+/// its time step is bounded with).
+fn stress_eigenvalue_ratio(ratio: Real, jitter: Real) -> Real {
+    let mut scene = periodic_cube();
+    scene.support_ratio = ratio;
+    let mut sim = prepared(&scene);
+    let mut rnd = noise(11);
+    {
+        let f = &mut sim.world_mut().fluid;
+        for i in 0..f.len() {
+            let d = Vector::new(rnd(), rnd(), rnd()) * (jitter * 2.0 * R);
+            f.position[i] = (f.position[i] + d).rem_euclid(Vector::splat(L));
+            f.velocity[i] = Vector::new(rnd(), rnd(), rnd());
+            f.viscosity[i] = 1.0e-3;
+        }
+    }
+    sim.step().expect("prepare the moved particles");
+    let mut stress = StressViscosity::new(WallFriction::NoSlip);
+    let norm = |sim: &Simulation, v: &[Vector]| {
+        let m = &sim.fluid().mass;
+        v.iter()
+            .zip(m)
+            .map(|(v, m)| m * v.length_squared())
+            .sum::<Real>()
+            .sqrt()
+    };
+    let mut lambda = 0.0;
+    for _ in 0..80 {
+        let a = viscous_acceleration(&mut sim, &mut stress);
+        let (na, nv) = (norm(&sim, &a), norm(&sim, &sim.fluid().velocity.clone()));
+        lambda = na / nv;
+        let f = &mut sim.world_mut().fluid;
+        for i in 0..f.len() {
+            f.velocity[i] = a[i] / na;
+        }
+    }
+    lambda / stress.largest_diagonal()
+}
+
+/// The time-step bound of the stress operator holds: its largest eigenvalue, found by power
+/// iteration, stays below 0.9 of `StressViscosity::EIGENVALUE_RATIO` times the largest
+/// diagonal it is bounded with, on the lattice and on particles jittered by up to half a
+/// spacing, at supports of 2 to 3 spacings.
+#[test]
+fn stress_viscosity_eigenvalues_stay_below_its_time_step_bound() {
+    for (ratio, jitter) in [
+        (2.0, 0.0),
+        (2.0, 0.2),
+        (2.0, 0.3),
+        (2.0, 0.4),
+        (2.0, 0.5),
+        (2.5, 0.3),
+        (3.0, 0.3),
+    ] {
+        let found = stress_eigenvalue_ratio(ratio, jitter);
+        println!(
+            "support {ratio} dx, jitter {jitter} dx: lambda_max / max D_i = {found:.3} \
+             (bound {})",
+            StressViscosity::EIGENVALUE_RATIO
+        );
+        assert!(
+            found > 0.05 && found <= 0.9 * StressViscosity::EIGENVALUE_RATIO,
+            "support {ratio}, jitter {jitter}: ratio {found}"
+        );
+    }
+}
+
 /// Pairwise antisymmetric forces: the total viscous force on a random velocity field vanishes to
-/// round-off, for both the Laplacian and the artificial viscosity.
+/// round-off, for the Laplacian, the stress divergence and the artificial viscosity.
 #[test]
 fn viscosity_conserves_linear_momentum() {
     let scene = periodic_cube();
@@ -151,9 +268,11 @@ fn viscosity_conserves_linear_momentum() {
         }
     }
     let mut explicit = ExplicitViscosity::new(WallFriction::NoSlip);
+    let mut stress = StressViscosity::new(WallFriction::NoSlip);
     let mut artificial = ArtificialViscosity::new(0.1, 20.0).expect("parameters");
     for (name, solver) in [
         ("explicit", &mut explicit as &mut dyn NonPressureForce),
+        ("stress", &mut stress),
         ("artificial", &mut artificial),
     ] {
         let a = viscous_acceleration(&mut sim, solver);
@@ -175,7 +294,7 @@ fn viscosity_conserves_linear_momentum() {
     }
 }
 
-/// Rigid rotation has no strain: the Laplacian viscosity leaves it alone (Galilean invariance
+/// Rigid rotation has no strain: the Laplacian and the stress divergence leave it alone (Galilean invariance
 /// plus angular momentum conservation), away from the periodic seams.
 #[test]
 fn explicit_viscosity_leaves_rigid_motion_alone() {
@@ -191,19 +310,30 @@ fn explicit_viscosity_leaves_rigid_motion_alone() {
         .viscosity
         .iter_mut()
         .for_each(|v| *v = 1.0e-2);
-    let a = viscous_acceleration(&mut sim, &mut ExplicitViscosity::new(WallFriction::NoSlip));
-    let f = sim.fluid();
-    let h = scene.support_radius();
-    let mut worst: Real = 0.0;
-    for i in 0..f.len() {
-        let p = f.position[i];
-        if (p - c).abs().max_element() < 0.5 * L - 1.5 * h {
-            worst = worst.max(a[i].length());
+    for (name, solver) in [
+        (
+            "Laplacian",
+            &mut ExplicitViscosity::new(WallFriction::NoSlip) as &mut dyn NonPressureForce,
+        ),
+        ("stress", &mut StressViscosity::new(WallFriction::NoSlip)),
+    ] {
+        let a = viscous_acceleration(&mut sim, solver);
+        let f = sim.fluid();
+        let h = scene.support_radius();
+        let mut worst: Real = 0.0;
+        for i in 0..f.len() {
+            let p = f.position[i];
+            if (p - c).abs().max_element() < 0.5 * L - 1.5 * h {
+                worst = worst.max(a[i].length());
+            }
         }
+        println!("{name}, rigid rotation: largest viscous acceleration {worst:.2e} m/s^2");
+        // The scale of a real viscous acceleration: nu |omega| / r.
+        assert!(
+            worst <= 1e-9 * 1.0e-2 * omega.length() / R,
+            "{name}: {worst}"
+        );
     }
-    println!("rigid rotation: largest viscous acceleration {worst:.2e} m/s^2");
-    // The scale of a real viscous acceleration: nu |omega| / r.
-    assert!(worst <= 1e-9 * 1.0e-2 * omega.length() / R, "{worst}");
 }
 
 /// Monaghan's term acts on approaching pairs only: zero in uniform expansion; in uniform

@@ -78,19 +78,15 @@ fn footprint(sim: &Simulation, k: usize, layer: Real) -> Real {
 /// E1 at 6 particles per edge: in free fall each block keeps its viscosity at rest (the
 /// thinning block its upper plateau, the thickening block its lower one); within 0.3 s of
 /// impact the thinning block's mean viscosity drops by more than a third of the range and the
-/// thickening block's rises by as much. With `late`, the run goes on for the scene's five
-/// seconds on the floor, by the end of which the thickening block, its shear died down (its
-/// mean viscosity over the last second below the thinning block's by more than half the
-/// range), has the larger footprint by more than 5%: the thesis's later claim. Without it, the
-/// run stops two seconds after impact and the footprints are printed (variant B: see
-/// docs/EXPERIMENTS.md).
-fn falling_blocks(drop: Real, low: Real, high: Real, settled_in_free_fall: bool, late: bool) {
+/// thickening block's rises by as much. The run goes on for the scene's time on the floor
+/// (`thesis::time_on_the_floor`: 5 s in variant A, 8 s in variant B), by the end of which the
+/// thickening block, its shear died down (its mean viscosity over the last second below the
+/// thinning block's by more than half the range), has the larger footprint by more than 5%:
+/// the thesis's later claim.
+fn falling_blocks(drop: Real, low: Real, high: Real, settled_in_free_fall: bool) {
     let per_edge = 6;
-    let mut scene = thesis::falling_blocks("falling-blocks", drop, low, high, per_edge);
+    let scene = thesis::falling_blocks("falling-blocks", drop, low, high, per_edge);
     let impact = (2.0 * drop / 9.81).sqrt();
-    if !late {
-        scene.end_time = impact + 2.0;
-    }
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let t_end = scene.end_time;
     let history = run(&mut sim, t_end, |_| {});
@@ -131,31 +127,29 @@ fn falling_blocks(drop: Real, low: Real, high: Real, settled_in_free_fall: bool,
         after_high > low + range / 3.0,
         "the thickening block must thicken on impact: {after_high}"
     );
-    if late {
-        assert!(
-            last_second(1) < last_second(0) - range / 2.0,
-            "the thickening block's shear must die down: {} against {}",
-            last_second(1),
-            last_second(0)
-        );
-        assert!(
-            thick_area > 1.05 * thin_area,
-            "the thickening block must end flatter: footprints {thin_area} / {thick_area}"
-        );
-    }
+    assert!(
+        last_second(1) < last_second(0) - range / 2.0,
+        "the thickening block's shear must die down: {} against {}",
+        last_second(1),
+        last_second(0)
+    );
+    assert!(
+        thick_area > 1.05 * thin_area,
+        "the thickening block must end flatter: footprints {thin_area} / {thick_area}"
+    );
 }
 
 #[test]
 fn e1_falling_blocks_variant_a() {
-    falling_blocks(5.0, 10.0, 25.0, true, true);
+    falling_blocks(5.0, 10.0, 25.0, true);
 }
 
 #[test]
 fn e1_falling_blocks_variant_b() {
     // The 0.14 s fall is shorter than the blocks' start-up (the first pressure solves shear
-    // them at the rates where the viscosity switches), so only the impact is asserted; the
-    // late claim is not reproduced in this variant (docs/EXPERIMENTS.md).
-    falling_blocks(0.1, 1.0, 16.0, false, false);
+    // them at the rates where the viscosity switches), so the viscosity in free fall is not
+    // asserted; the impact and the late claim are.
+    falling_blocks(0.1, 1.0, 16.0, false);
 }
 
 /// E2 at 6 particles across a column: after the columns land, the thinning fluid's front runs

@@ -7,15 +7,19 @@
 //! own image, which raises the diagonal), starting from a velocity field with noise at every
 //! wavelength, must stay stable with the adaptive step at 0.9 of the bound (its kinetic
 //! energy only falls), and must go unstable at 2.5 times the bound, which the run reports with
-//! the step, the time and a particle.
+//! the step, the time and a particle. Both operators are checked, each against its own bound
+//! (`sph_solvers::ExplicitViscosity`, `sph_solvers::StressViscosity`).
 
-use sph_sim::scene::{Boundary, Scene, TimeStepConfig, ViscosityConfig};
+use sph_sim::scene::{Boundary, Scene, TimeStepConfig, ViscosityConfig, ViscosityOperator};
 use sph_sim::{Material, Real, SimError, Simulation, Vector};
 
 const DX: Real = 1.0e-3;
 const NU: Real = 1.0;
 
-fn scene(time_step: TimeStepConfig, cfl: Real) -> Scene {
+/// Both operators, each with its own bound.
+const OPERATORS: [ViscosityOperator; 2] = [ViscosityOperator::Laplacian, ViscosityOperator::Stress];
+
+fn scene(time_step: TimeStepConfig, cfl: Real, operator: ViscosityOperator) -> Scene {
     let (lx, ly, lz) = (8.0 * DX, 10.3 * DX, 6.0 * DX);
     Scene::builder("viscous-stability")
         .particle_radius(0.5 * DX)
@@ -36,6 +40,7 @@ fn scene(time_step: TimeStepConfig, cfl: Real) -> Scene {
         })
         .viscosity(ViscosityConfig {
             cfl,
+            operator,
             ..ViscosityConfig::default()
         })
         .time_step(time_step)
@@ -66,8 +71,8 @@ fn with_noise(scene: &Scene) -> Simulation {
 }
 
 /// The stability limit `2 / lambda_max` of the first step's velocity field.
-fn limit() -> Real {
-    let mut sim = with_noise(&scene(TimeStepConfig::Fixed { dt: 1.0e-9 }, 1.0));
+fn limit(operator: ViscosityOperator) -> Real {
+    let mut sim = with_noise(&scene(TimeStepConfig::Fixed { dt: 1.0e-9 }, 1.0, operator));
     sim.step().expect("one tiny step");
     let w = sim.world();
     w.forces[0]
@@ -77,45 +82,61 @@ fn limit() -> Real {
 
 #[test]
 fn just_below_the_bound_the_run_is_stable() {
-    let limit = limit();
+    for operator in OPERATORS {
+        just_below(operator);
+    }
+}
+
+fn just_below(operator: ViscosityOperator) {
+    let limit = limit(operator);
     // The bound is of the order of the lattice estimate 0.33 dx^2 / nu.
     assert!(
         limit > 0.1 * DX * DX / NU && limit < 0.5 * DX * DX / NU,
-        "limit {limit}"
+        "{operator:?}: limit {limit}"
     );
     let adaptive = TimeStepConfig::Adaptive {
         cfl: 0.6,
         min: 1.0e-12,
         max: 1.0,
     };
-    let mut sim = with_noise(&scene(adaptive, 0.9));
+    let mut sim = with_noise(&scene(adaptive, 0.9, operator));
     let mut energy = sim.fluid().kinetic_energy();
     for _ in 0..300 {
         let s = sim.step().expect("stable below the bound").clone();
         assert!(
             s.dt <= 0.9 * limit * 1.5,
-            "step {} above the bound {limit}",
+            "{operator:?}: step {} above the bound {limit}",
             s.dt
         );
         assert!(
             s.kinetic_energy <= energy * (1.0 + 1e-12),
-            "kinetic energy grew at step {}: {} after {energy}",
+            "{operator:?}: kinetic energy grew at step {}: {} after {energy}",
             s.step,
             s.kinetic_energy
         );
         energy = s.kinetic_energy;
     }
     println!(
-        "0.9 x bound: 300 steps, kinetic energy {energy:.3e} J, stability limit {limit:.3e} s \
-         ({:.3} dx^2/nu)",
+        "{operator:?}, 0.9 x bound: 300 steps, kinetic energy {energy:.3e} J, stability limit \
+         {limit:.3e} s ({:.3} dx^2/nu)",
         limit * NU / (DX * DX)
     );
 }
 
 #[test]
 fn well_above_the_bound_the_run_stops_and_names_the_step() {
-    let limit = limit();
-    let mut sim = with_noise(&scene(TimeStepConfig::Fixed { dt: 2.5 * limit }, 1.0));
+    for operator in OPERATORS {
+        well_above(operator);
+    }
+}
+
+fn well_above(operator: ViscosityOperator) {
+    let limit = limit(operator);
+    let mut sim = with_noise(&scene(
+        TimeStepConfig::Fixed { dt: 2.5 * limit },
+        1.0,
+        operator,
+    ));
     let mut result = Ok(());
     for _ in 0..200 {
         if let Err(e) = sim.step() {
@@ -125,10 +146,10 @@ fn well_above_the_bound_the_run_stops_and_names_the_step() {
     }
     match result {
         Err(SimError::Unstable(e)) => {
-            println!("2.5 x bound: {e}");
-            assert!(e.step > 1 && e.step < 200, "{e}");
+            println!("{operator:?}, 2.5 x bound: {e}");
+            assert!(e.step > 1 && e.step < 200, "{operator:?}: {e}");
             assert!(e.time > 0.0);
         }
-        other => panic!("expected an instability report, got {other:?}"),
+        other => panic!("{operator:?}: expected an instability report, got {other:?}"),
     }
 }

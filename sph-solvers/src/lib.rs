@@ -88,4 +88,6 @@ pub use pressure::{Dfsph, DfsphParams, PressureSolver, SolveReport, Wcsph, Wcsph
 pub use saved_state::{SavedState, StateError};
 pub use timestep::TimeStepping;
 pub use transport::TransportVelocity;
-pub use viscosity::{ArtificialViscosity, ExplicitViscosity, PairMean, WallFriction};
+pub use viscosity::{
+    ArtificialViscosity, ExplicitViscosity, PairMean, StressViscosity, WallFriction,
+};

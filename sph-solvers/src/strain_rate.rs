@@ -34,6 +34,19 @@ pub fn velocity_gradient(
     wall: WallFriction,
     i: usize,
 ) -> Matrix {
+    corrected_velocity_gradient(fluid, ctx, wall, i).0
+}
+
+/// [`velocity_gradient`] with the correction it applied: `(J_i, L_i^-1)`, or `(S_i, I)` where
+/// `L_i` is singular. `L_i^-1 grad W_ij` is particle `i`'s corrected kernel gradient, exact for
+/// linear fields over the same neighbours (fluid, mirror images, boundary particles), which the
+/// stress-divergence viscosity needs for its pair forces.
+pub fn corrected_velocity_gradient(
+    fluid: &FluidParticles,
+    ctx: &StepContext,
+    wall: WallFriction,
+    i: usize,
+) -> (Matrix, Matrix) {
     let nb = ctx.neighborhood;
     let no_slip = wall == WallFriction::NoSlip;
     let (x, v, m, rho) = (
@@ -70,9 +83,10 @@ pub fn velocity_gradient(
     });
     let det = l.determinant();
     if det.is_finite() && det > MIN_CORRECTION_DETERMINANT {
-        l.inverse() * s
+        let b = l.inverse();
+        (b * s, b)
     } else {
-        s
+        (s, Matrix::IDENTITY)
     }
 }
 

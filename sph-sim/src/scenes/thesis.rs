@@ -74,28 +74,28 @@ fn run_time(resolution: usize, built_in: usize, unit: &str, measured: &str) -> S
 /// E1, the falling blocks: two cubes of edge [`BLOCK_EDGE`] side by side, thinning at low x,
 /// thickening at high x, their bottoms `drop` metres above the floor of a closed tank, with
 /// `per_edge` particles along an edge, viscosities between `low` and `high`. Variant A is
-/// `drop = 5`, 10-25 m^2/s; variant B `drop = 0.1`, 1-16 m^2/s.
+/// `drop = 5`, 10-25 m^2/s; variant B `drop = 0.1`, 1-16 m^2/s. The run ends
+/// [`time_on_the_floor`] after impact.
 pub fn falling_blocks(name: &str, drop: Real, low: Real, high: Real, per_edge: usize) -> Scene {
     let a = BLOCK_EDGE;
     let dx = a / per_edge as Real;
-    // Free fall, then five seconds on the floor: in variant A the thickening block, whose
-    // shear dies down, overtakes the thinning block's footprint about two seconds after impact.
     let fall = (2.0 * drop / 9.81).sqrt();
+    let on_floor = time_on_the_floor(drop);
     let [thin, thick] = fluid_pair(low, high);
     SceneBuilder::new(name)
         .description(format!(
             "E1 (thesis 6.2): two {a} m blocks fall {drop} m onto a floor, Cross fluids between \
              {low} and {high} m^2/s, shear-thinning (n = 10) at low x beside shear-thickening \
-             (n = -10) at high x, five seconds on the floor. stats.csv has the mean viscosity \
-             of each block over time. {}",
+             (n = -10) at high x, {on_floor} seconds on the floor. stats.csv has the mean \
+             viscosity of each block over time. {}",
             run_time(
                 per_edge,
                 BUILT_IN_RESOLUTION,
                 "particles per edge",
                 if drop > 1.0 {
-                    "8 min 14 s"
+                    "7 min 33 s"
                 } else {
-                    "5 min 49 s"
+                    "10 min 39 s"
                 }
             )
         ))
@@ -105,9 +105,17 @@ pub fn falling_blocks(name: &str, drop: Real, low: Real, high: Real, per_edge: u
         .fluid_box(THINNING, [0.5, drop, 0.25], [0.5 + a, drop + a, 0.25 + a])
         .fluid_box(THICKENING, [1.5, drop, 0.25], [1.5 + a, drop + a, 0.25 + a])
         .container([0.0, 0.0, 0.0], [2.5, drop + a + 0.3, 1.0])
-        .end_time(fall + 5.0)
+        .end_time(fall + on_floor)
         .fps(25.0)
         .build_unchecked()
+}
+
+/// How long E1 runs after impact (s): long enough for the thesis's late claim, the
+/// thickening block, its shear died down, ending flatter than the thinning one. At 6 particles
+/// per edge it overtakes about two seconds after impact in variant A (`drop` above 1 m: five
+/// seconds) and about six and a half in variant B (eight seconds).
+pub fn time_on_the_floor(drop: Real) -> Real {
+    if drop > 1.0 { 5.0 } else { 8.0 }
 }
 
 /// Width of the columns of E2 (m); they are twice as tall.
@@ -141,7 +149,7 @@ pub fn dam_break_pair(drop: Real, per_width: usize) -> Scene {
                 per_width,
                 BUILT_IN_RESOLUTION,
                 "particles across a column",
-                "5 min 26 s"
+                "5 min 59 s"
             )
         ))
         .particle_radius(0.5 * dx)
@@ -179,7 +187,7 @@ pub fn column_sphere(per_width: usize) -> Scene {
                 per_width,
                 BUILT_IN_RESOLUTION,
                 "particles across a column",
-                "6 min 45 s"
+                "6 min 30 s"
             )
         ))
         .particle_radius(0.5 * dx);

@@ -6,13 +6,16 @@ use sph_kernels::{Kernel, KernelVisitor, LatticeSums};
 use sph_neighbors::Periodicity;
 use sph_solvers::{
     ArtificialViscosity, Dfsph, DfsphParams, ExplicitViscosity, NonPressureForce, PairMean,
-    PressureSolver, SolverError, TimeStepping, TransportVelocity, WallFriction, Wcsph, WcsphParams,
+    PressureSolver, SolverError, StressViscosity, TimeStepping, TransportVelocity, WallFriction,
+    Wcsph, WcsphParams,
 };
 
 use super::fluid::Lattice;
 use super::validate::Check;
 use crate::SceneError;
-use crate::scene::{PressureConfig, Scene, TimeStepConfig, ViscosityMean, WallCondition};
+use crate::scene::{
+    PressureConfig, Scene, TimeStepConfig, ViscosityMean, ViscosityOperator, WallCondition,
+};
 
 /// The pressure solver's parameters from the scene, checked; what depends on the lattice sums
 /// and on whether the fluid is enclosed is filled in by [`pressure_solver`].
@@ -229,9 +232,10 @@ pub(super) fn time_stepping(
     Ok(stepping)
 }
 
-/// The viscosity solvers in the order they act: the materials' Laplacian viscosity (only when
-/// a material is viscous), normalised on the `lattice` of the largest block, then the
-/// `artificial` viscosity (only when the scene asks for it).
+/// The viscosity solvers in the order they act: the materials' viscosity (only when a material
+/// is viscous) with the scene's operator, the Laplacian normalised on the `lattice` of the
+/// largest block or the stress divergence, then the `artificial` viscosity (only when the scene
+/// asks for it).
 pub(super) fn viscosity_solvers(
     scene: &Scene,
     c: &Check,
@@ -245,7 +249,19 @@ pub(super) fn viscosity_solvers(
         WallCondition::Slip => WallFriction::Slip,
     };
     let mut viscosity: Vec<Box<dyn NonPressureForce>> = Vec::new();
-    if initial_viscosity.iter().any(|&nu| nu > 0.0) {
+    // A viscosity that changes during the run (a ceiling is set) varies from particle to
+    // particle: the automatic choice is then the operator that conserves angular momentum.
+    let stress = match scene.viscosity.operator {
+        ViscosityOperator::Auto => viscosity_ceiling.is_some(),
+        ViscosityOperator::Stress => true,
+        ViscosityOperator::Laplacian => false,
+    };
+    if initial_viscosity.iter().any(|&nu| nu > 0.0) && stress {
+        let mut s = StressViscosity::new(wall);
+        s.cfl = scene.viscosity.cfl;
+        s.viscosity_ceiling = viscosity_ceiling;
+        viscosity.push(Box::new(s));
+    } else if initial_viscosity.iter().any(|&nu| nu > 0.0) {
         let mut s = scene
             .kernel
             .visit(

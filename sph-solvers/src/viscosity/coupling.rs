@@ -53,3 +53,39 @@ impl PairMean {
         }
     }
 }
+
+/// The largest diagonal of an explicit viscous operator over the particles of its last call,
+/// and the time step it bounds (MODEL.md section 3.6).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct DiagonalBound {
+    /// Largest diagonal (1/s).
+    pub(crate) largest: Real,
+    /// Largest diagonal per unit viscosity (1/m^2), kept for a viscosity ceiling.
+    pub(crate) largest_geometric: Real,
+}
+
+impl DiagonalBound {
+    /// The largest of the per-chunk maxima `(diagonal, diagonal per unit viscosity)`.
+    pub(crate) fn of(chunks: impl IntoIterator<Item = (Real, Real)>) -> Self {
+        let (largest, largest_geometric) = chunks
+            .into_iter()
+            .fold((0.0, 0.0), |(a, b): (Real, Real), (c, d)| {
+                (a.max(c), b.max(d))
+            });
+        Self {
+            largest,
+            largest_geometric,
+        }
+    }
+
+    /// `cfl * 2 / (ratio * D)`: `D` the largest diagonal or, with a viscosity `ceiling`, the
+    /// ceiling times the largest diagonal per unit viscosity (every pair viscosity is at most
+    /// the ceiling, so the diagonal is at most that). `None` without a diagonal.
+    pub(crate) fn time_step(&self, ceiling: Option<Real>, cfl: Real, ratio: Real) -> Option<Real> {
+        let diagonal = match ceiling {
+            Some(ceiling) => ceiling * self.largest_geometric,
+            None => self.largest,
+        };
+        (diagonal > 0.0).then(|| cfl * 2.0 / (ratio * diagonal))
+    }
+}

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
-use super::{PairMean, WallFriction};
+use super::{DiagonalBound, PairMean, WallFriction};
 use crate::parallel::CHUNK;
 use crate::{FluidParticles, ForceReport, NonPressureForce, SolverError, StepContext};
 
@@ -57,11 +57,8 @@ pub struct ExplicitViscosity {
     /// whose viscosity rises in the next step cannot exceed the stability limit. `None`: the
     /// current viscosities (they are constant in time).
     pub viscosity_ceiling: Option<Real>,
-    /// Largest diagonal `D_i` of the last call (1/s); 0 before the first.
-    largest_diagonal: Real,
-    /// Largest diagonal per unit viscosity `D_i / nu` of the last call (1/m^2), kept only with a
-    /// [`Self::viscosity_ceiling`].
-    largest_geometric_diagonal: Real,
+    /// Largest diagonal `D_i` of the last call, with unit viscosity too; 0 before the first.
+    bound: DiagonalBound,
 }
 
 impl ExplicitViscosity {
@@ -76,8 +73,7 @@ impl ExplicitViscosity {
             eigenvalue_ratio: 2.0,
             cfl: 0.8,
             viscosity_ceiling: None,
-            largest_diagonal: 0.0,
-            largest_geometric_diagonal: 0.0,
+            bound: DiagonalBound::default(),
         }
     }
 
@@ -118,7 +114,7 @@ impl ExplicitViscosity {
 
     /// Largest diagonal `D_i` of the last call (1/s).
     pub fn largest_diagonal(&self) -> Real {
-        self.largest_diagonal
+        self.bound.largest
     }
 }
 
@@ -138,8 +134,7 @@ impl NonPressureForce for ExplicitViscosity {
     ) -> Result<ForceReport, SolverError> {
         let nu = &fluid.viscosity;
         if nu.iter().all(|&v| v == 0.0) {
-            self.largest_diagonal = 0.0;
-            self.largest_geometric_diagonal = 0.0;
+            self.bound = DiagonalBound::default();
             return Ok(ForceReport::default());
         }
         let geometric = self.viscosity_ceiling.is_some();
@@ -243,23 +238,12 @@ impl NonPressureForce for ExplicitViscosity {
                 (largest, largest_geometric)
             })
             .collect();
-        let (largest, largest_geometric) = diagonals
-            .into_iter()
-            .fold((0.0, 0.0), |(a, b): (Real, Real), (c, d)| {
-                (a.max(c), b.max(d))
-            });
-        self.largest_diagonal = largest;
-        self.largest_geometric_diagonal = largest_geometric;
+        self.bound = DiagonalBound::of(diagonals);
         Ok(ForceReport::default())
     }
 
     fn max_time_step(&self, _fluid: &FluidParticles, _particle_radius: Real) -> Option<Real> {
-        // Every pair viscosity (arithmetic or harmonic mean) is at most the ceiling, so the
-        // diagonal is at most `ceiling * D_i / nu`.
-        let diagonal = match self.viscosity_ceiling {
-            Some(ceiling) => ceiling * self.largest_geometric_diagonal,
-            None => self.largest_diagonal,
-        };
-        (diagonal > 0.0).then(|| self.cfl * 2.0 / (self.eigenvalue_ratio * diagonal))
+        self.bound
+            .time_step(self.viscosity_ceiling, self.cfl, self.eigenvalue_ratio)
     }
 }
