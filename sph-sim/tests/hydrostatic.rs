@@ -9,8 +9,9 @@
 //! see ARCHITECTURE.md). Pressures and the floor force are averaged over the last 0.2 s of the
 //! run; pressures are read through the SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
-//! The residual speed is printed per second, not asserted: VALIDATION.md asks for less than
-//! `1e-3 sqrt(g H)` (2.0e-3 m/s here), and the top layer of the free surface does not meet it.
+//! The residual speed is asserted in the filled boxes, which have no free surface. In the tanks
+//! it is printed per second, not asserted: VALIDATION.md asks for less than `1e-3 sqrt(g H)`
+//! (2.0e-3 m/s here), and the top layer of the free surface does not meet it.
 //! It rearranges once, with speeds up to about 1.4e-2 m/s (between 1 and 4 s in the closed tank,
 //! after 9 s in the periodic one), and stays below 1e-3 m/s afterwards (ARCHITECTURE.md, "Known
 //! limitations", has the slab analysis of that mode).
@@ -27,6 +28,9 @@ const R: Real = 0.01;
 struct Outcome {
     interior_density_error: Real,
     pressure_l2: Real,
+    /// The relative L2 error of the pressure with the mean of the interior taken out of both
+    /// it and the reference: for a sealed box, whose pressure level is free.
+    pressure_shape_l2: Real,
     floor_force_ratio: Real,
     /// Largest particle speed in each whole second of the run (from 1 s on).
     speed_per_second: Vec<Real>,
@@ -136,6 +140,7 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
         )
         .expect("valid support radius");
     let (mut num, mut den, mut rho, mut count) = (0.0, 0.0, 0.0, 0usize);
+    let mut pairs = Vec::new();
     for (i, p) in smooth.iter().enumerate() {
         let y = f.position[i].y;
         if y >= depth - 2.0 * h {
@@ -146,7 +151,16 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
         den += reference * reference;
         rho += f.density[i] / f.rest_density[i];
         count += 1;
+        pairs.push((*p, reference));
     }
+    let mean_p = pairs.iter().map(|(p, _)| p).sum::<Real>() / count as Real;
+    let mean_ref = pairs.iter().map(|(_, r)| r).sum::<Real>() / count as Real;
+    let (shape_num, shape_den) = pairs.iter().fold((0.0, 0.0), |(n, d), (p, r)| {
+        (
+            n + (p - mean_p - (r - mean_ref)).powi(2),
+            d + (r - mean_ref).powi(2),
+        )
+    });
     let top = scene
         .boundaries
         .iter()
@@ -159,6 +173,7 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
     Outcome {
         interior_density_error: (rho / count as Real - 1.0).abs(),
         pressure_l2: (num / den).sqrt(),
+        pressure_shape_l2: (shape_num / shape_den).sqrt(),
         floor_force_ratio: floor / samples as Real / (sim.fluid_mass() * G),
         final_speed: speed_per_second[speed_per_second.len().saturating_sub(2)..]
             .iter()
@@ -172,10 +187,11 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
 
 fn report(name: &str, o: &Outcome) {
     println!(
-        "{name}: interior |mean rho/rho0 - 1| = {:.2e}, pressure L2 = {:.4}, floor/weight = {:.4}, \
-         escaped = {}, mean pressure iterations = {:.1}",
+        "{name}: interior |mean rho/rho0 - 1| = {:.2e}, pressure L2 = {:.4} (level removed: \
+         {:.4}), floor/weight = {:.4}, escaped = {}, mean pressure iterations = {:.1}",
         o.interior_density_error,
         o.pressure_l2,
+        o.pressure_shape_l2,
         o.floor_force_ratio,
         o.escaped,
         o.mean_pressure_iterations
@@ -194,18 +210,24 @@ fn report(name: &str, o: &Outcome) {
 
 /// The DFSPH tolerances of VALIDATION.md section 1 other than the residual speed (see the
 /// module documentation).
-fn assert_dfsph_tolerances(o: &Outcome) {
+fn assert_dfsph_tolerances(o: &Outcome, sealed: bool) {
     assert!(
         o.interior_density_error <= 1e-3,
         "mean density error {}",
         o.interior_density_error
     );
-    assert_pressure_floor_containment(o, 0.03);
+    assert_pressure_floor_containment(o, 0.03, sealed);
 }
 
-/// Pressure relative L2 within `l2`, floor force within 2% of the weight, no escape.
-fn assert_pressure_floor_containment(o: &Outcome, l2: Real) {
-    assert!(o.pressure_l2 <= l2, "pressure L2 {}", o.pressure_l2);
+/// Pressure relative L2 within `l2` (with the level removed in a `sealed` box, whose pressure
+/// level is free), floor force within 2% of the weight, no escape.
+fn assert_pressure_floor_containment(o: &Outcome, l2: Real, sealed: bool) {
+    let measured = if sealed {
+        o.pressure_shape_l2
+    } else {
+        o.pressure_l2
+    };
+    assert!(measured <= l2, "pressure L2 {measured} (sealed: {sealed})");
     assert!(
         (o.floor_force_ratio - 1.0).abs() <= 0.02,
         "floor force / weight {}",
@@ -218,26 +240,49 @@ fn assert_pressure_floor_containment(o: &Outcome, l2: Real) {
 fn dfsph_periodic_tank() {
     let o = run(tank(false), PressureConfig::dfsph(), 10.0, DEPTH);
     report("DFSPH periodic", &o);
-    assert_dfsph_tolerances(&o);
+    assert_dfsph_tolerances(&o, false);
 }
 
 #[test]
 fn dfsph_closed_tank() {
     let o = run(tank(true), PressureConfig::dfsph(), 10.0, DEPTH);
     report("DFSPH closed", &o);
-    assert_dfsph_tolerances(&o);
+    assert_dfsph_tolerances(&o, false);
 }
 
 /// A closed box completely filled with water: no free surface, so the constraints are
-/// two-sided and the pressure level is free; the solver sets it so that the least pressure is
-/// zero (under the lid), which makes it the hydrostatic pressure of the tank with a free surface
-/// at the lid. It stays in the box, carries its weight and matches that pressure for 10 s; the
-/// residual speed is printed.
+/// two-sided and the pressure level is free. The solver keeps a background pressure
+/// `rho0 |g| h` under its least pressure (`DfsphParams::background`) and reports pressures
+/// measured from the least, under the lid; the pressure is compared with `rho0 g (H - y)` with
+/// the level of both taken out. It stays in the box, carries its weight, matches that pressure
+/// and stays at rest for 10 s: below `1e-3 sqrt(g H)` in every second from 1 s on, and no
+/// faster in the last two seconds than in the first. (With the least pressure at zero, as
+/// before the background, a mode under the lid grew from round-off, from 2.6e-6 m/s at 1.25 s
+/// to 3.2e-3 m/s at 5.25 s.)
 #[test]
 fn dfsph_full_closed_box() {
     let o = run(full_box(), PressureConfig::dfsph(), 10.0, FULL_HEIGHT);
     report("DFSPH full box", &o);
-    assert_dfsph_tolerances(&o);
+    assert_dfsph_tolerances(&o, true);
+    assert_at_rest(&o, FULL_HEIGHT);
+}
+
+/// VALIDATION.md's residual speed: below `1e-3 sqrt(g H)` in every whole second from 1 s on,
+/// and no faster in the last two seconds than in the first.
+fn assert_at_rest(o: &Outcome, height: Real) {
+    let tolerance = 1e-3 * (G * height).sqrt();
+    for (second, speed) in o.speed_per_second.iter().enumerate() {
+        assert!(
+            *speed < tolerance,
+            "largest speed {speed} m/s in second {} above {tolerance}",
+            second + 1
+        );
+    }
+    assert!(
+        o.final_speed <= o.speed_per_second[0],
+        "residual speed grows: {:?}",
+        o.speed_per_second
+    );
 }
 
 const FULL_HEIGHT: Real = 0.3;
@@ -269,7 +314,7 @@ fn assert_wcsph_tolerances(o: &Outcome, c: Real) {
         "compression {} vs g H / c^2 estimate {expected}",
         o.interior_density_error
     );
-    assert_pressure_floor_containment(o, 0.10);
+    assert_pressure_floor_containment(o, 0.10, false);
 }
 
 #[test]
@@ -289,12 +334,17 @@ fn wcsph_closed_tank() {
 }
 
 /// The filled box with WCSPH: the state equation's pressure shifted so that its least value is
-/// zero (the level is free in a sealed box). The mean density is the rest density here, so the
-/// compression check of the open tanks does not apply; pressure, floor force and containment do.
+/// zero (the level is free in a sealed box), with the background `rho0 |g| h` added in the
+/// force (`WcsphParams::background`). The mean density is the rest density here, so the
+/// compression check of the open tanks does not apply; pressure (level removed), floor force,
+/// containment and the rest state do. Three seconds show the mode under the lid that the
+/// background removes: without it the largest speed rose from 7.3e-5 m/s in the second second
+/// to 8.7e-4 m/s in the third.
 #[test]
 fn wcsph_full_closed_box() {
     let c = 10.0 * (2.0 * G * FULL_HEIGHT).sqrt();
     let o = run(full_box(), PressureConfig::wcsph(c), 3.0, FULL_HEIGHT);
     report("WCSPH full box", &o);
-    assert_pressure_floor_containment(&o, 0.10);
+    assert_pressure_floor_containment(&o, 0.10, true);
+    assert_at_rest(&o, FULL_HEIGHT);
 }

@@ -129,8 +129,14 @@ pub(crate) fn build(
         !(walls.is_empty() && boundary.is_empty()),
         &periodicity,
     )?;
-    let pressure =
-        solvers::pressure_solver(&c, checked.pressure, &sums, enclosed, transport.is_some())?;
+    let pressure = solvers::pressure_solver(
+        &c,
+        checked.pressure,
+        &sums,
+        enclosed,
+        transport.is_some(),
+        g * h,
+    )?;
     let viscosity = solvers::viscosity_solvers(
         scene,
         &c,

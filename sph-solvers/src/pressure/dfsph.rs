@@ -68,9 +68,18 @@ pub struct DfsphParams {
     /// and `R_i = 0`, with their mean taken out (it cannot be corrected: the fluid's volume is
     /// fixed), so that expansion is corrected as well as compression, as a sealed box or a
     /// periodic flow needs. The pressure level is free there; each solve sets its least
-    /// pressure to zero. Elsewhere the pressure is clamped at zero and only compression is
-    /// corrected, which lets a free surface open up.
+    /// pressure to `background` (see there). Elsewhere the pressure is clamped at zero and only
+    /// compression is corrected, which lets a free surface open up.
     pub enclosed: bool,
+    /// Background `kappa_b = p_b / rho0` (m^2/s^2) under the least pressure of an enclosed
+    /// fluid's constant-density solve (0 for none; unused unless `enclosed`). The solve's
+    /// forces carry `p_b` everywhere, which acts only where the particles are unevenly spaced
+    /// and gives the particle arrangement a stiffness that a region at zero pressure lacks: a
+    /// sealed, filled tank under gravity whose least pressure is zero (under the lid) grows a
+    /// mode there from round-off, which `p_b = rho0 |g| h` removes (ARCHITECTURE.md, "The
+    /// pressure level of a sealed tank"). Reported pressures are measured from it: their
+    /// least is zero.
+    pub background: Real,
 }
 
 impl Default for DfsphParams {
@@ -88,6 +97,7 @@ impl Default for DfsphParams {
             relaxation: 0.5,
             pressure_scale: 1.0,
             enclosed: false,
+            background: 0.0,
         }
     }
 }
@@ -180,6 +190,13 @@ impl Dfsph {
             });
         }
         check("pressure_scale", params.pressure_scale)?;
+        if !(params.background >= 0.0 && params.background.is_finite()) {
+            return Err(SolverError::InvalidParameter {
+                name: "background",
+                value: params.background as f64,
+                reason: "must be finite and not negative",
+            });
+        }
         if !(0.0..=1.0).contains(&params.divergence_neighbor_fraction) {
             return Err(SolverError::InvalidParameter {
                 name: "divergence_neighbor_fraction",
@@ -400,6 +417,7 @@ impl Dfsph {
         target: Real,
         min_iterations: usize,
         max_iterations: usize,
+        floor: Real,
         source: impl Fn(&Self, usize, &FluidParticles) -> Option<Real> + Sync,
     ) -> (usize, Real) {
         let n = fluid.len();
@@ -481,22 +499,29 @@ impl Dfsph {
         };
         self.increment = increment;
         if enclosed {
-            self.lift_to_zero(fluid, ctx, kappa);
+            self.lift_to_floor(fluid, ctx, kappa, floor);
         }
         (iterations, error)
     }
 
     /// Sets the level of an enclosed fluid's pressure, which the two-sided constraints leave
-    /// free: the lowest `kappa` becomes zero, so the fluid carries no tension. (The SPH
-    /// pressure force turns attractive under tension and clumps particles: a sealed, filled
-    /// tank under gravity does so within 0.2 s when its pressure is left around zero mean.)
-    /// The uniform lift is applied to the velocities as well; it acts only where the
+    /// free: a lowest `kappa` below `floor` is lifted to it, so the fluid carries no tension.
+    /// (The SPH pressure force turns attractive under tension and clumps particles: a sealed,
+    /// filled tank under gravity does so within 0.2 s when its pressure is left around zero
+    /// mean.) The uniform lift is applied to the velocities as well; it acts only where the
     /// particles are not evenly spaced, and pushes them towards even spacing.
-    fn lift_to_zero(&mut self, fluid: &mut FluidParticles, ctx: &StepContext, kappa: &mut [Real]) {
+    fn lift_to_floor(
+        &mut self,
+        fluid: &mut FluidParticles,
+        ctx: &StepContext,
+        kappa: &mut [Real],
+        floor: Real,
+    ) {
         let lowest = kappa
             .par_iter()
             .copied()
-            .reduce(|| Real::INFINITY, Real::min);
+            .reduce(|| Real::INFINITY, Real::min)
+            - floor;
         if lowest.is_nan() || lowest >= 0.0 {
             return;
         }
@@ -601,6 +626,7 @@ impl PressureSolver for Dfsph {
             self.params.divergence_tolerance / dt,
             self.params.min_divergence_iterations,
             self.params.max_divergence_iterations,
+            0.0,
             source,
         );
         self.kappa_v = kappa_v;
@@ -645,18 +671,28 @@ impl PressureSolver for Dfsph {
             self.params.density_tolerance,
             self.params.min_density_iterations,
             self.params.max_density_iterations,
+            if self.params.enclosed {
+                self.params.background
+            } else {
+                0.0
+            },
             source,
         );
         self.kappa = kappa;
         // Pressure applied in this step by the constant-density solve: p_i = kappa_i rho_i, in
-        // physical units.
+        // physical units, measured from the background of an enclosed fluid.
         let (rho, scale) = (&fluid.density, self.params.pressure_scale);
+        let background = if self.params.enclosed {
+            self.params.background
+        } else {
+            0.0
+        };
         fluid
             .pressure
             .par_iter_mut()
             .zip(self.kappa.par_iter())
             .enumerate()
-            .for_each(|(i, (p, kappa))| *p = kappa * rho[i] * scale);
+            .for_each(|(i, (p, kappa))| *p = (kappa - background) * rho[i] * scale);
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
         // The wall force of the step: both solves' coefficients and the images' hydrostatic part.
         let with_v = self.params.divergence_solve && self.kappa_v.len() == n;

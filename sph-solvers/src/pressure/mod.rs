@@ -199,4 +199,45 @@ mod tests {
         reorder_state(&mut state, &[1, 0]);
         assert!(state.is_empty());
     }
+
+    #[test]
+    fn the_background_pressure_must_be_finite_and_not_negative() {
+        for background in [0.0, 0.39, 1.0e3] {
+            assert!(
+                Dfsph::new(DfsphParams {
+                    background,
+                    ..DfsphParams::default()
+                })
+                .is_ok()
+            );
+            assert!(
+                Wcsph::new(WcsphParams {
+                    background,
+                    ..WcsphParams::default()
+                })
+                .is_ok()
+            );
+        }
+        for background in [-1e-9, Real::NAN, Real::INFINITY] {
+            let refused = |e: SolverError| {
+                matches!(
+                    e,
+                    SolverError::InvalidParameter {
+                        name: "background",
+                        ..
+                    }
+                )
+            };
+            let dfsph = Dfsph::new(DfsphParams {
+                background,
+                ..DfsphParams::default()
+            });
+            assert!(dfsph.is_err_and(refused), "{background}");
+            let wcsph = Wcsph::new(WcsphParams {
+                background,
+                ..WcsphParams::default()
+            });
+            assert!(wcsph.is_err_and(refused), "{background}");
+        }
+    }
 }

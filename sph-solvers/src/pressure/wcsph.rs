@@ -31,6 +31,10 @@ pub struct WcsphParams {
     /// spread instead: the shift does so without acting on the velocities, where a uniform
     /// pressure in the momentum equation damps the flow wherever the spacing is uneven.
     pub lift_to_zero: bool,
+    /// With `clamp` off and `lift_to_zero` on: a background `kappa_b = p_b / rho0` (m^2/s^2)
+    /// added to every pressure in the force, `p_i + rho0_i kappa_b`, and not to the pressures
+    /// reported (see `DfsphParams::background`; 0 for none).
+    pub background: Real,
 }
 
 impl Default for WcsphParams {
@@ -42,6 +46,7 @@ impl Default for WcsphParams {
             gradient_normalization: 1.0,
             clamp: true,
             lift_to_zero: true,
+            background: 0.0,
         }
     }
 }
@@ -74,6 +79,13 @@ impl Wcsph {
         positive("exponent", params.exponent)?;
         positive("acoustic_cfl", params.acoustic_cfl)?;
         positive("gradient_normalization", params.gradient_normalization)?;
+        if !(params.background >= 0.0 && params.background.is_finite()) {
+            return Err(SolverError::InvalidParameter {
+                name: "background",
+                value: params.background as f64,
+                reason: "must be finite and not negative",
+            });
+        }
         Ok(Self {
             params,
             p_over_rho2: Vec::new(),
@@ -123,11 +135,16 @@ impl PressureSolver for Wcsph {
             }
         }
         super::fit(&mut self.p_over_rho2, fluid.len());
+        let background = if !self.params.clamp && self.params.lift_to_zero {
+            self.params.background
+        } else {
+            0.0
+        };
         let (p, rho) = (&fluid.pressure, &fluid.density);
         self.p_over_rho2
             .par_iter_mut()
             .enumerate()
-            .for_each(|(i, k)| *k = p[i] / (rho[i] * rho[i]));
+            .for_each(|(i, k)| *k = (p[i] + rest[i] * background) / (rho[i] * rho[i]));
         Ok(SolveReport::default())
     }
 
