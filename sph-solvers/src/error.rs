@@ -82,6 +82,19 @@ impl SolverError {
     }
 }
 
+/// `Ok` for a finite parameter that is not negative, else [`SolverError::InvalidParameter`].
+pub(crate) fn require_non_negative(name: &'static str, value: Real) -> Result<(), SolverError> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidParameter {
+            name,
+            value: value as f64,
+            reason: "must be finite and not negative",
+        })
+    }
+}
+
 /// `Ok` for a positive finite parameter, else [`SolverError::InvalidParameter`].
 pub(crate) fn require_positive(name: &'static str, value: Real) -> Result<(), SolverError> {
     if value > 0.0 && value.is_finite() {

@@ -107,9 +107,10 @@ pub(super) fn pressure_params(
 }
 
 /// The pressure solver: `params` completed with the lattice sums of the scene's kernel and
-/// whether the fluid is `enclosed` (tension allowed, no minimum density iteration). An enclosed
-/// fluid keeps the background `kappa_b = |g| h` (`background`) under its least pressure (see
-/// `DfsphParams::background` and `WcsphParams::background`), except under a transport velocity.
+/// whether the fluid is `enclosed` (tension allowed, no minimum density iteration). Both solvers
+/// keep the background `kappa_b = |g| h` (`background`) under an enclosed fluid's least
+/// pressure, WCSPH not under a transport velocity (see `DfsphParams::background` and
+/// `WcsphParams::background`, which say when each uses it).
 pub(super) fn pressure_solver(
     c: &Check,
     params: PressureParams,
@@ -128,7 +129,7 @@ pub(super) fn pressure_solver(
                 relaxation: relaxation.unwrap_or(1.4 / sums.pressure_eigenvalue),
                 pressure_scale: sums.gradient_normalization,
                 enclosed,
-                background: if enclosed { background } else { 0.0 },
+                background,
                 min_density_iterations: min_density_iterations.unwrap_or(if enclosed {
                     0
                 } else {
@@ -143,11 +144,7 @@ pub(super) fn pressure_solver(
                 gradient_normalization: sums.gradient_normalization,
                 clamp: !enclosed,
                 lift_to_zero: !transport,
-                background: if enclosed && !transport {
-                    background
-                } else {
-                    0.0
-                },
+                background,
                 ..params
             })
             .map_err(|e| pressure_error(c, "WCSPH", e))?,

@@ -190,13 +190,7 @@ impl Dfsph {
             });
         }
         check("pressure_scale", params.pressure_scale)?;
-        if !(params.background >= 0.0 && params.background.is_finite()) {
-            return Err(SolverError::InvalidParameter {
-                name: "background",
-                value: params.background as f64,
-                reason: "must be finite and not negative",
-            });
-        }
+        crate::error::require_non_negative("background", params.background)?;
         if !(0.0..=1.0).contains(&params.divergence_neighbor_fraction) {
             return Err(SolverError::InvalidParameter {
                 name: "divergence_neighbor_fraction",
@@ -662,6 +656,13 @@ impl PressureSolver for Dfsph {
             })
         };
         self.warm_start(fluid, ctx, false);
+        // The least pressure of an enclosed fluid is lifted to the background, and reported
+        // pressures are measured from it.
+        let background = if self.params.enclosed {
+            self.params.background
+        } else {
+            0.0
+        };
         let mut kappa = std::mem::take(&mut self.kappa);
         let (iterations, error) = self.iterate(
             fluid,
@@ -671,22 +672,13 @@ impl PressureSolver for Dfsph {
             self.params.density_tolerance,
             self.params.min_density_iterations,
             self.params.max_density_iterations,
-            if self.params.enclosed {
-                self.params.background
-            } else {
-                0.0
-            },
+            background,
             source,
         );
         self.kappa = kappa;
         // Pressure applied in this step by the constant-density solve: p_i = kappa_i rho_i, in
         // physical units, measured from the background of an enclosed fluid.
         let (rho, scale) = (&fluid.density, self.params.pressure_scale);
-        let background = if self.params.enclosed {
-            self.params.background
-        } else {
-            0.0
-        };
         fluid
             .pressure
             .par_iter_mut()

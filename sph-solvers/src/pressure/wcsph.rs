@@ -79,13 +79,7 @@ impl Wcsph {
         positive("exponent", params.exponent)?;
         positive("acoustic_cfl", params.acoustic_cfl)?;
         positive("gradient_normalization", params.gradient_normalization)?;
-        if !(params.background >= 0.0 && params.background.is_finite()) {
-            return Err(SolverError::InvalidParameter {
-                name: "background",
-                value: params.background as f64,
-                reason: "must be finite and not negative",
-            });
-        }
+        crate::error::require_non_negative("background", params.background)?;
         Ok(Self {
             params,
             p_over_rho2: Vec::new(),
