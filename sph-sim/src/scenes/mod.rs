@@ -97,7 +97,9 @@ pub fn hydrostatic(r: Real, depth: Real) -> Scene {
         .description(
             "Hydrostatic tank (VALIDATION.md section 1), periodic sideways: pressure should \
              follow rho0 g (H - y) and the floor should carry the fluid's weight. Gravity ramps \
-             up over 0.3 s; nu = 0.01 m^2/s is a settling viscosity.",
+             up over 0.3 s; nu = 0.01 m^2/s damps the start. The top layer of the lattice \
+             still rearranges: the viscosity slows that, it does not prevent it (ARCHITECTURE.md, \
+             Known limitations).",
         )
         .particle_radius(r)
         .material(Material {
