@@ -45,6 +45,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_frames: bool,
 
+    /// Start from the particle lattice: skip the scene's settling phase (`settle`), which
+    /// otherwise runs before t = 0.
+    #[arg(long)]
+    pub no_settle: bool,
+
     /// Redraw OUT/preview.png (particles coloured by speed) at every frame.
     #[arg(long)]
     pub preview: bool,
@@ -142,6 +147,15 @@ pub fn run(args: &RunArgs) -> Result<RunEnd> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(folder_name(&scene.name)));
     output::check(&out, args.overwrite)?;
+    if args.no_settle {
+        scene.settle = None;
+    }
+    if let (Some(settle), false) = (&scene.settle, args.quiet) {
+        println!(
+            "settling for {} s of simulated time before t = 0 (--no-settle skips it)",
+            settle.duration
+        );
+    }
     let mut sim = Simulation::with_origin(&scene, &origin)?;
     let write_frames = !args.no_frames;
     // A folder that passed the check holds an earlier run only with --overwrite.

@@ -29,6 +29,7 @@ fn run_writes_frames_stats_and_a_scene_json_that_runs_again() {
         &[
             "run",
             "hydrostatic",
+            "--no-settle",
             "--end-time",
             "0.02",
             "--fps",
@@ -58,10 +59,9 @@ fn run_writes_frames_stats_and_a_scene_json_that_runs_again() {
             .map(|k| format!("frame_{k:05}.ply"))
             .collect::<Vec<_>>()
     );
-    let particles = sph_sim::Simulation::new(&sph_sim::scenes::builtin("hydrostatic").unwrap())
-        .unwrap()
-        .fluid()
-        .len();
+    let mut scene = sph_sim::scenes::builtin("hydrostatic").unwrap();
+    scene.settle = None;
+    let particles = sph_sim::Simulation::new(&scene).unwrap().fluid().len();
     for (k, path) in frames.iter().enumerate() {
         let ply = sph_io::read_ply(path).unwrap();
         assert_eq!(ply.vertex_count, particles, "{}", path.display());
@@ -92,6 +92,7 @@ fn run_writes_frames_stats_and_a_scene_json_that_runs_again() {
     assert_eq!(scene.name, "hydrostatic");
     assert_eq!(scene.end_time, 0.02);
     assert_eq!(scene.fps, 200.0);
+    assert_eq!(scene.settle, None, "--no-settle is recorded");
 
     let second = dir.join("second");
     let out = sph(
@@ -117,6 +118,7 @@ fn default_output_folder_is_named_after_the_scene_and_old_frames_go() {
     let args = [
         "run",
         "hydrostatic",
+        "--no-settle",
         "--end-time",
         "0.01",
         "--fps",
@@ -145,6 +147,7 @@ fn quiet_no_frames_and_solver_override() {
         &[
             "run",
             "hydrostatic",
+            "--no-settle",
             "--end-time",
             "0.003",
             "--solver",
@@ -178,6 +181,7 @@ fn verbose_prints_settings_and_stage_table() {
         &[
             "run",
             "hydrostatic",
+            "--no-settle",
             "--end-time",
             "0.005",
             "--no-frames",

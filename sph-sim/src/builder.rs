@@ -62,6 +62,7 @@ impl SceneBuilder {
                 reorder_interval: 20,
                 boundary_correction: 0.25,
                 max_speed: None,
+                settle: None,
             },
         }
     }
@@ -94,6 +95,12 @@ impl SceneBuilder {
     /// Ramp gravity up over `seconds`.
     pub fn gravity_ramp(mut self, seconds: Real) -> Self {
         self.scene.gravity_ramp = seconds;
+        self
+    }
+
+    /// Settles the particles before the run (see [`crate::scene::SettleConfig`]).
+    pub fn settle(mut self, settle: crate::scene::SettleConfig) -> Self {
+        self.scene.settle = Some(settle);
         self
     }
 

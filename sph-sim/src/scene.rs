@@ -80,6 +80,10 @@ pub struct Scene {
     /// the free-fall speed over the domain and the fastest initial speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<Real>,
+    /// A phase before `t = 0` in which the particles settle into an arrangement at rest (see
+    /// [`SettleConfig`]). Unset: the run starts from the particle lattice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<SettleConfig>,
 }
 
 fn default_support_ratio() -> Real {
@@ -377,6 +381,56 @@ pub enum PressureConfig {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         transport_velocity: Option<TransportVelocityConfig>,
     },
+}
+
+/// The scene's `settle`: the scene's own steps run for `duration` before `t = 0`, from the
+/// lattice displaced across gravity by up to `jitter` spacings per axis (a fixed sequence, so
+/// every run settles the same way), with the velocities damped by `exp(-dt / damping_time)` after each
+/// step and the Newtonian materials at `viscosity`. The run then starts from the settled
+/// positions at rest, at full gravity, with the pressure solver's state of the last step.
+///
+/// Why: the lattice is not a rest state of the SPH equations at a free surface. Its top layer
+/// sits on the layer below like a ball on a ball and gives way once perturbed (ARCHITECTURE.md,
+/// "Known limitations"); a tank started from it stirs for seconds. The settled arrangement
+/// stays at rest (the hydrostatic tanks of `sph-sim/tests/hydrostatic.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettleConfig {
+    /// Simulated time of the settling phase (s).
+    pub duration: Real,
+    /// Time constant of the velocity damping (s).
+    #[serde(default = "default_settle_damping_time")]
+    pub damping_time: Real,
+    /// Largest initial displacement per axis, in particle spacings, across gravity (along
+    /// every axis without gravity): it breaks the lattice's symmetry, so that a domain whose
+    /// perturbations are round-off settles too.
+    #[serde(default = "default_settle_jitter")]
+    pub jitter: Real,
+    /// Kinematic viscosity (m^2/s) of the Newtonian materials while settling (unset: their
+    /// own). A lower one lets the arrangement change sooner; rheology materials keep their
+    /// model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity: Option<Real>,
+}
+
+impl SettleConfig {
+    /// Settling for `duration` seconds with the default damping time and jitter and the
+    /// materials' own viscosity.
+    pub fn new(duration: Real) -> Self {
+        Self {
+            duration,
+            damping_time: default_settle_damping_time(),
+            jitter: default_settle_jitter(),
+            viscosity: None,
+        }
+    }
+}
+
+fn default_settle_damping_time() -> Real {
+    0.2
+}
+fn default_settle_jitter() -> Real {
+    0.01
 }
 
 /// The scene's `pressure.transport_velocity`: see `sph_solvers::TransportVelocity`.

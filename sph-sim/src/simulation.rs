@@ -47,7 +47,7 @@ impl Simulation {
 
     /// Like [`Simulation::new`], naming `origin` (a file, a built-in scene) in scene errors.
     pub fn with_origin(scene: &Scene, origin: &str) -> Result<Self, SimError> {
-        Self::build(scene, origin, &[])
+        Self::build(scene, origin, &[], true)
     }
 
     /// Like [`Simulation::new`], with viscosity models of the caller's: each `(material,
@@ -61,13 +61,15 @@ impl Simulation {
         scene: &Scene,
         models: &[(&str, Arc<dyn ViscosityModel>)],
     ) -> Result<Self, SimError> {
-        Self::build(scene, &format!("scene {}", scene.name), models)
+        Self::build(scene, &format!("scene {}", scene.name), models, true)
     }
 
+    /// The simulation of `scene`, settled first (its `settle`) when `settle` is set.
     fn build(
         scene: &Scene,
         origin: &str,
         models: &[(&str, Arc<dyn ViscosityModel>)],
+        settle: bool,
     ) -> Result<Self, SimError> {
         let built = crate::setup::build(scene, origin, models)?;
         let h = scene.support_radius();
@@ -109,14 +111,78 @@ impl Simulation {
             .rheology(rheology)
             .transport(transport)
             .build()?;
-        Ok(Self {
+        let mut sim = Self {
             world,
             pipeline,
             scene: scene.clone(),
             last: StepStats::default(),
             next_frame: 0,
             tracked_materials,
-        })
+        };
+        if let Some(config) = scene.settle {
+            if settle {
+                sim.settle(&config)?;
+            }
+            // Gravity is at full strength in the settled state.
+            sim.world.params.gravity_ramp = 0.0;
+        }
+        Ok(sim)
+    }
+
+    /// The scene's settling phase (see [`crate::scene::SettleConfig`]): the lattice jittered,
+    /// then the scene's steps with damped velocities for `duration`, then the clock back at
+    /// zero and the particles at rest. The solvers keep their state of the last step.
+    fn settle(&mut self, config: &crate::scene::SettleConfig) -> Result<(), SimError> {
+        let spacing = 2.0 * self.world.params.particle_radius;
+        let amplitude = 2.0 * config.jitter * spacing;
+        let periodicity = self.world.neighborhood.periodicity;
+        // A fixed sequence (a linear congruential generator), uniform in [-0.5, 0.5).
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as Real / (1u64 << 53) as Real - 0.5
+        };
+        // Displacements across gravity: they seed the sideways give of the lattice's top layer
+        // without compressing its columns.
+        let down = self.world.params.gravity.normalize_or_zero();
+        let fluid = &mut self.world.fluid;
+        for x in &mut fluid.position {
+            let d = Vector::new(uniform(), uniform(), uniform());
+            *x = periodicity.wrap(*x + amplitude * (d - d.dot(down) * down));
+        }
+        // The materials' own viscosities, by particle id, to restore afterwards.
+        let own = config.viscosity.map(|nu| {
+            let mut by_id = vec![0.0; fluid.len()];
+            for (i, v) in fluid.viscosity.iter_mut().enumerate() {
+                by_id[fluid.id[i] as usize] = *v;
+                *v = nu;
+            }
+            by_id
+        });
+        while self.world.clock.time < config.duration {
+            self.world.clock.next_stop = Some(config.duration);
+            let result = self.step().map(|stats| stats.dt);
+            self.world.clock.next_stop = None;
+            let damping = (-result? / config.damping_time).exp();
+            self.world
+                .fluid
+                .velocity
+                .iter_mut()
+                .for_each(|v| *v *= damping);
+        }
+        let fluid = &mut self.world.fluid;
+        fluid.velocity.fill(Vector::ZERO);
+        if let Some(own) = own {
+            for (i, v) in fluid.viscosity.iter_mut().enumerate() {
+                *v = own[fluid.id[i] as usize];
+            }
+        }
+        self.world.clock.time = 0.0;
+        self.world.clock.step = 0;
+        self.last = StepStats::default();
+        Ok(())
     }
 
     /// The state between two steps, from which [`Simulation::from_checkpoint`] continues the
@@ -134,7 +200,8 @@ impl Simulation {
     /// the same scene (only `end_time` may differ). Its next steps and frames are those the
     /// checkpointed run would have made.
     pub fn from_checkpoint(scene: &Scene, checkpoint: Checkpoint) -> Result<Self, SimError> {
-        let mut sim = Self::new(scene)?;
+        // The checkpoint holds the settled state: the scene is not settled again.
+        let mut sim = Self::build(scene, &format!("scene {}", scene.name), &[], false)?;
         sim.restore(checkpoint)?;
         Ok(sim)
     }

@@ -3,21 +3,21 @@
 //!
 //! The built-in `hydrostatic` scene: a column 0.4 m deep over a 0.2 x 0.2 m floor, periodic
 //! sideways (an infinitely wide tank) or closed by four side walls, gravity ramped up over 0.3 s
-//! and a settling viscosity of 0.01 m^2/s for the start. The DFSPH runs last 10 s: a mode that
-//! grows from round-off needs seconds to show (the simple cubic lattice under load is unstable
-//! with the cubic spline, from about 1.4 s on; with the default Wendland C2 kernel it is stable;
-//! see ARCHITECTURE.md). Pressures and the floor force are averaged over the last 0.2 s of the
+//! and a viscosity of 0.01 m^2/s. The DFSPH runs last 10 s: a mode that grows from round-off
+//! needs seconds to show. Pressures and the floor force are averaged over the last 0.2 s of the
 //! run; pressures are read through the SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
-//! The residual speed is asserted in the filled boxes, which have no free surface. In the tanks
-//! it is printed per second, not asserted: VALIDATION.md asks for less than `1e-3 sqrt(g H)`
-//! (2.0e-3 m/s here), and the top layer of the free surface does not meet it.
-//! It rearranges once, with speeds up to about 1.4e-2 m/s (between 1 and 4 s in the closed tank,
-//! after 9 s in the periodic one), and stays below 1e-3 m/s afterwards (ARCHITECTURE.md, "Known
-//! limitations", has the slab analysis of that mode).
+//! The residual speed is asserted in every DFSPH run: below `1e-3 sqrt(g H)` in every second
+//! from 1 s on, and not growing. The tanks with a free surface start from the scene's settled
+//! particles (`settle`: 8 s before `t = 0`, jittered sideways, damped, at 0.001 m^2/s): the
+//! lattice is not a rest state at a free surface, its top layer sits on the layer below and
+//! gives way once perturbed, stirring a lattice-started tank at up to about 1.6e-2 m/s for
+//! seconds (ARCHITECTURE.md, "Known limitations", has the analysis and the measurements). The
+//! filled boxes have no free surface and start from the lattice; so do the WCSPH tanks, which
+//! check the pressure and the compression over 3 s.
 
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
-use sph_sim::scene::{Boundary, PressureConfig, Scene};
+use sph_sim::scene::{Boundary, PressureConfig, Scene, SettleConfig};
 use sph_sim::{Real, Simulation, Vector, scenes};
 
 const G: Real = 9.81;
@@ -78,6 +78,13 @@ fn tank(closed: bool) -> Scene {
     let mut scene: Scene = scenes::hydrostatic(R, DEPTH);
     assert_eq!(scene.materials[0].viscosity, 0.01);
     assert_eq!(scene.gravity_ramp, 0.3);
+    assert_eq!(
+        scene.settle,
+        Some(SettleConfig {
+            viscosity: Some(0.001),
+            ..SettleConfig::new(8.0)
+        })
+    );
     assert_eq!(scene.kernel, KernelChoice::default());
     assert_eq!(
         scene.periodic.as_ref().map(|p| p.axes),
@@ -241,6 +248,7 @@ fn dfsph_periodic_tank() {
     let o = run(tank(false), PressureConfig::dfsph(), 10.0, DEPTH);
     report("DFSPH periodic", &o);
     assert_dfsph_tolerances(&o, false);
+    assert_at_rest(&o, DEPTH);
 }
 
 #[test]
@@ -248,6 +256,7 @@ fn dfsph_closed_tank() {
     let o = run(tank(true), PressureConfig::dfsph(), 10.0, DEPTH);
     report("DFSPH closed", &o);
     assert_dfsph_tolerances(&o, false);
+    assert_at_rest(&o, DEPTH);
 }
 
 /// A closed box completely filled with water: no free surface, so the constraints are
@@ -288,7 +297,8 @@ fn assert_at_rest(o: &Outcome, height: Real) {
 const FULL_HEIGHT: Real = 0.3;
 
 fn full_box() -> Scene {
-    let mut scene = tank(true);
+    // No free surface: the lattice is at rest as it is, and the test starts from it.
+    let mut scene = unsettled(tank(true));
     scene.fluids[0].shape = sph_sim::scene::FluidShape::Box {
         min: [0.0; 3],
         max: [0.2, FULL_HEIGHT, 0.2],
@@ -299,6 +309,14 @@ fn full_box() -> Scene {
         open: Vec::new(),
         moving: Vec::new(),
     }];
+    scene
+}
+
+/// The scene started from the lattice, as the WCSPH tanks are: they check the pressure and
+/// the compression over 3 s, which do not depend on the top layer's arrangement, and settling
+/// at WCSPH's short acoustic step would cost more than their run.
+fn unsettled(mut scene: Scene) -> Scene {
+    scene.settle = None;
     scene
 }
 
@@ -320,7 +338,7 @@ fn assert_wcsph_tolerances(o: &Outcome, c: Real) {
 #[test]
 fn wcsph_periodic_tank() {
     let c = 10.0 * (2.0 * G * DEPTH).sqrt();
-    let o = run(tank(false), PressureConfig::wcsph(c), 3.0, DEPTH);
+    let o = run(unsettled(tank(false)), PressureConfig::wcsph(c), 3.0, DEPTH);
     report("WCSPH periodic", &o);
     assert_wcsph_tolerances(&o, c);
 }
@@ -328,7 +346,7 @@ fn wcsph_periodic_tank() {
 #[test]
 fn wcsph_closed_tank() {
     let c = 10.0 * (2.0 * G * DEPTH).sqrt();
-    let o = run(tank(true), PressureConfig::wcsph(c), 3.0, DEPTH);
+    let o = run(unsettled(tank(true)), PressureConfig::wcsph(c), 3.0, DEPTH);
     report("WCSPH closed", &o);
     assert_wcsph_tolerances(&o, c);
 }

@@ -6,7 +6,7 @@ use sph_kernels::KernelChoice;
 use sph_kernels::math::Real;
 
 use crate::SceneBuilder;
-use crate::scene::{Boundary, Material, PressureConfig, Scene, TimeStepConfig};
+use crate::scene::{Boundary, Material, PressureConfig, Scene, SettleConfig, TimeStepConfig};
 
 /// Name and one-line description of every built-in scene, the default first.
 pub const BUILTIN: [(&str, &str); 8] = [
@@ -96,11 +96,17 @@ pub fn hydrostatic(r: Real, depth: Real) -> Scene {
     SceneBuilder::new("hydrostatic")
         .description(
             "Hydrostatic tank (VALIDATION.md section 1), periodic sideways: pressure should \
-             follow rho0 g (H - y) and the floor should carry the fluid's weight. Gravity ramps \
-             up over 0.3 s; nu = 0.01 m^2/s damps the start. The top layer of the lattice \
-             still rearranges: the viscosity slows that, it does not prevent it (ARCHITECTURE.md, \
-             Known limitations).",
+             follow rho0 g (H - y) and the floor should carry the fluid's weight, and the fluid \
+             should stay at rest. The particles settle for 8 s before t = 0 (gravity ramped up \
+             over 0.3 s, velocities damped, nu = 0.001 m^2/s): the top layer of the lattice \
+             gives way once perturbed, and the settled arrangement is the one at rest \
+             (ARCHITECTURE.md, Known limitations). The run's viscosity, 0.01 m^2/s, damps what \
+             remains.",
         )
+        .settle(SettleConfig {
+            viscosity: Some(0.001),
+            ..SettleConfig::new(8.0)
+        })
         .particle_radius(r)
         .material(Material {
             viscosity: 0.01,

@@ -54,6 +54,22 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<Checked, SceneErro
     }
     c.finite3("gravity", scene.gravity)?;
     c.non_negative("gravity_ramp", scene.gravity_ramp)?;
+    if let Some(settle) = &scene.settle {
+        c.positive("settle.duration", settle.duration)?;
+        c.positive("settle.damping_time", settle.damping_time)?;
+        if !(0.0..=0.25).contains(&settle.jitter) {
+            return Err(c.err(
+                "settle.jitter",
+                format!(
+                    "must lie in [0, 0.25] particle spacings, got {}",
+                    settle.jitter
+                ),
+            ));
+        }
+        if let Some(nu) = settle.viscosity {
+            c.positive("settle.viscosity", nu)?;
+        }
+    }
     let periodicity = boundary::periodicity(scene, &c)?;
     if let Some(d) = &scene.domain {
         c.ordered("domain", d.min, d.max)?;
