@@ -161,7 +161,10 @@ impl Simulation {
             }
             by_id
         });
-        while self.world.clock.time < config.duration {
+        // As in `run`: a step that lands within round-off of the end is the last one, so
+        // that no sliver step follows it.
+        let end = config.duration * (1.0 - 1e-12);
+        while self.world.clock.time < end {
             self.world.clock.next_stop = Some(config.duration);
             let result = self.step().map(|stats| stats.dt);
             self.world.clock.next_stop = None;

@@ -7,7 +7,7 @@
 //! needs seconds to show. Pressures and the floor force are averaged over the last 0.2 s of the
 //! run; pressures are read through the SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
-//! The residual speed is asserted in every DFSPH run: below `1e-3 sqrt(g H)` in every second
+//! The residual speed is asserted in every DFSPH run and in the WCSPH filled box: below `1e-3 sqrt(g H)` in every second
 //! from 1 s on, and not growing. The tanks with a free surface start from the scene's settled
 //! particles (`settle`: 8 s before `t = 0`, jittered sideways, damped, at 0.001 m^2/s): the
 //! lattice is not a rest state at a free surface, its top layer sits on the layer below and
