@@ -110,7 +110,19 @@ impl Periodicity {
             return d;
         }
         // inv_length is zero on non-periodic axes, so the correction vanishes there.
-        d - self.length * (d * self.inv_length).round()
+        let s = d * self.inv_length;
+        // Separations of wrapped positions are less than a period (|s| < 1): there the nearest
+        // integer is -1, 0 or 1 by two comparisons, which equals `round` (halves away from
+        // zero) up to |s| < 1.5 and compiles to a few instructions. `round` is a library call
+        // on x86-64's baseline (no SSE4.1), where it took a fifth of a periodic scene's step.
+        let k = if s.abs().max_element() < 1.5 {
+            let half = Vector::splat(0.5);
+            Vector::select(s.cmpge(half), Vector::ONE, Vector::ZERO)
+                - Vector::select(s.cmple(-half), Vector::ONE, Vector::ZERO)
+        } else {
+            s.round()
+        };
+        d - self.length * k
     }
 
     /// `p` moved into `[min, min + L)` along every periodic axis.

@@ -123,6 +123,13 @@ proptest! {
         check_self(&p, radius, radius, &per)?;
         check_self(&p, radius * 0.7, radius, &per)?;
         check_cross(&p[..p.len() / 2], &p[p.len() / 2..], radius, radius, &per)?;
+        // The same points wrapped into the box, as a simulation keeps them: the grid then
+        // takes each stencil cell's periodic image for all its candidates. Queries stay
+        // unwrapped.
+        let wrapped: Vec<Vector> = p.iter().map(|x| per.wrap(*x)).collect();
+        check_self(&wrapped, radius, radius, &per)?;
+        check_self(&wrapped, radius * 0.7, radius, &per)?;
+        check_cross(&p[..p.len() / 2], &wrapped[p.len() / 2..], radius, radius, &per)?;
     }
 
     #[test]

@@ -118,6 +118,7 @@ impl CompactHashGrid {
             pairs: Vec::new(),
             sorted: Vec::new(),
             spos: [Vec::new(), Vec::new(), Vec::new()],
+            wrapped: true,
             cell_start: vec![0],
             cell_key: Vec::new(),
             table: vec![EMPTY_ENTRY; 2],
@@ -142,6 +143,7 @@ impl CompactHashGrid {
 
     fn clear(&mut self) {
         self.len = 0;
+        self.wrapped = true;
         self.sorted.clear();
         for c in &mut self.spos {
             c.clear();
@@ -307,6 +309,10 @@ impl CompactHashGrid {
                     (*x, *y, *z) = (p.x, p.y, p.z);
                 });
         }
+
+        let periodicity = self.periodicity;
+        self.wrapped =
+            !periodicity.is_periodic() || positions.par_iter().all(|&p| periodicity.wrap(p) == p);
 
         self.fill_table();
         let cells = self.cell_key.len();

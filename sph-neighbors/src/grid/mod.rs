@@ -130,6 +130,10 @@ pub struct CompactHashGrid {
     /// The particles' coordinates in cell order (structure of arrays), so that the candidate scan
     /// reads contiguous memory and vectorises.
     spos: [Vec<Real>; 3],
+    /// Whether every particle lies in the periodic box, as [`Periodicity::wrap`] leaves it
+    /// (always true without periodic axes): then every candidate of a stencil cell has the
+    /// cell's periodic image, which the fast scan uses (`scan::gather`).
+    wrapped: bool,
     /// `cell_start[c]..cell_start[c + 1]` is cell `c`'s range in `sorted` (`cells + 1` entries).
     cell_start: Vec<u32>,
     /// Morton key of each occupied cell, ascending.
@@ -166,6 +170,7 @@ impl Clone for CompactHashGrid {
             pairs: Vec::new(),
             sorted: self.sorted.clone(),
             spos: self.spos.clone(),
+            wrapped: self.wrapped,
             cell_start: self.cell_start.clone(),
             cell_key: self.cell_key.clone(),
             table: self.table.clone(),

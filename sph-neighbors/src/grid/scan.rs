@@ -4,6 +4,7 @@
 use sph_kernels::math::{Real, Vector};
 
 use super::CompactHashGrid;
+use super::cells::floor_i64;
 use super::stencil::{AxisList, StencilCache};
 use crate::morton::morton_encode;
 
@@ -82,6 +83,29 @@ impl CompactHashGrid {
             return self.gather_general(search, x, t, home, skip, w, out);
         }
         let reach2 = reach * reach;
+        // Particles outside the periodic box: a stencil cell's candidates may be of several
+        // images, and each takes its own minimum image.
+        if self.periodicity.is_periodic() && !self.wrapped {
+            return self.gather_general(search, x, t, home, skip, w, out);
+        }
+        // The periodic image of each stencil cell, as the offset `L k` that the minimum image
+        // subtracts from the separation of the cell's candidates (see `scan`).
+        let mut images = [[0.0 as Real; 3]; 3];
+        if self.periodicity.is_periodic() {
+            let length = self.periodicity.length();
+            for a in 0..3 {
+                let ax = &self.axes[a];
+                if !ax.periodic {
+                    continue;
+                }
+                for d in 0..3 {
+                    let cell = (cache.centre[a] + d as i64 - 1).rem_euclid(ax.cells);
+                    let mid = ax.origin + (cell as Real + 0.5) * ax.width;
+                    let k = floor_i64((x[a] - mid) / length[a] + 0.5);
+                    images[a][d] = length[a] * k as Real;
+                }
+            }
+        }
         for dz in 0..3 {
             let gz = gaps[2][dz];
             if gz >= reach2 {
@@ -97,6 +121,7 @@ impl CompactHashGrid {
                 // the documented order and saves per-scan overhead.
                 let row = dz * 9 + dy * 3;
                 let (mut a, mut b, mut home_row) = (0u32, 0u32, false);
+                let mut image = Vector::new(0.0, images[1][dy], images[2][dz]);
                 for dx in 0..3 {
                     if gzy + gaps[0][dx] >= reach2 {
                         continue;
@@ -105,18 +130,20 @@ impl CompactHashGrid {
                     if ca == cb {
                         continue;
                     }
-                    if a != b && ca != b {
-                        self.scan_range(x, a, b, home_row, search.r2, skip, d2, out);
+                    // Only cells of one image share a scan.
+                    if a != b && (ca != b || images[0][dx] != image.x) {
+                        self.scan_range(x, image, a, b, home_row, search.r2, skip, d2, out);
                         home_row = false;
                         a = ca;
                     } else if a == b {
                         a = ca;
                     }
+                    image.x = images[0][dx];
                     b = cb;
                     home_row |= row + dx == 13;
                 }
                 if a != b {
-                    self.scan_range(x, a, b, home_row, search.r2, skip, d2, out);
+                    self.scan_range(x, image, a, b, home_row, search.r2, skip, d2, out);
                 }
             }
         }
@@ -128,6 +155,7 @@ impl CompactHashGrid {
     fn scan_range(
         &self,
         x: Vector,
+        image: Vector,
         a: u32,
         b: u32,
         home: bool,
@@ -137,9 +165,9 @@ impl CompactHashGrid {
         out: &mut Vec<u32>,
     ) {
         if home {
-            self.scan::<true>(x, a as usize, b as usize, r2, skip, d2, out);
+            self.scan::<true>(x, Some(image), a as usize, b as usize, r2, skip, d2, out);
         } else {
-            self.scan::<false>(x, a as usize, b as usize, r2, skip, d2, out);
+            self.scan::<false>(x, Some(image), a as usize, b as usize, r2, skip, d2, out);
         }
     }
 
@@ -190,7 +218,7 @@ impl CompactHashGrid {
                     } else {
                         self.cell_range(morton_encode(lx.rel[ix], ly.rel[iy], lz.rel[iz]))
                     };
-                    self.scan::<true>(x, a as usize, b as usize, search.r2, skip, d2, out);
+                    self.scan::<true>(x, None, a as usize, b as usize, search.r2, skip, d2, out);
                 }
             }
         }
@@ -204,11 +232,19 @@ impl CompactHashGrid {
     /// `length_squared` (so the result is bit-identical to the oracle); the hits are then
     /// extracted from a bit mask, which costs per hit rather than per candidate and has no
     /// unpredictable branch.
+    ///
+    /// On a periodic grid, `image` is the offset `L k` of the candidates' periodic image when
+    /// the caller knows it for the whole range (one stencil cell, [`gather`](Self::gather)'s
+    /// fast path): the separation is then `(x - p) - L k`, the minimum image's own expression
+    /// with its `k`, for every candidate within the radius. Any candidate for which `k` is
+    /// not the minimum image lies beyond a third of a period (at least one cell of three or
+    /// more) and is not a hit under either. `None`: the minimum image per candidate.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn scan<const SKIP: bool>(
         &self,
         x: Vector,
+        image: Option<Vector>,
         a: usize,
         b: usize,
         r2: Real,
@@ -222,7 +258,13 @@ impl CompactHashGrid {
         while k0 < b {
             let m = (b - k0).min(BLOCK);
             let (bx, by, bz) = (&sx[k0..k0 + m], &sy[k0..k0 + m], &sz[k0..k0 + m]);
-            if self.periodicity.is_periodic() {
+            if let (true, Some(image)) = (self.periodicity.is_periodic(), image) {
+                let (ix, iy, iz) = (image.x, image.y, image.z);
+                for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
+                    let (dx, dy, dz) = ((x.x - px) - ix, (x.y - py) - iy, (x.z - pz) - iz);
+                    *d = dx * dx + dy * dy + dz * dz;
+                }
+            } else if self.periodicity.is_periodic() {
                 for k in 0..m {
                     let d = self
                         .periodicity
