@@ -7,8 +7,9 @@
 //! seconds to show. Pressures and the floor force are averaged over the last 0.2 s of the
 //! run; pressures are read through the SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
-//! In every run, DFSPH and WCSPH, the residual speed is asserted: below `1e-3 sqrt(g H)` in
-//! every second from 1 s on, and not growing. The tanks with a free
+//! In every run, DFSPH and WCSPH, the residual speed is asserted below `1e-3 sqrt(g H)` in
+//! every second from 1 s on, and the kinetic energy not growing; in every run but the closed
+//! WCSPH tank (see its test) the largest speed not growing either. The tanks with a free
 //! surface start from the scene's settled particles (`settle`: 8 s before `t = 0` with the
 //! run's own solver, jittered sideways, damped, at 0.001 m^2/s): the lattice is not a rest
 //! state at a free surface, its top layer sits on the layer below and gives way once
@@ -100,12 +101,7 @@ fn tank(closed: bool) -> Scene {
 
 fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) -> Outcome {
     scene.pressure = pressure;
-    let sim = Simulation::new(&scene).expect("valid scene");
-    measure(sim, &scene, end_time, depth)
-}
-
-/// Runs `sim` (of `scene`) to `end_time` and measures it.
-fn measure(mut sim: Simulation, scene: &Scene, end_time: Real, depth: Real) -> Outcome {
+    let mut sim = Simulation::new(&scene).expect("valid scene");
     let n = sim.fluid().len();
     let mut p_sum = vec![0.0; n];
     let mut samples = 0usize;
