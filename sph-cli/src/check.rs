@@ -68,11 +68,15 @@ fn print_settle(settle: &SettleConfig, largest_dt: f64) {
         Some(nu) => format!("Newtonian materials at {nu} m^2/s"),
         None => "the materials' own viscosity".to_string(),
     };
+    let damping = if settle.damping_time > 0.0 {
+        format!("damped over {} s", settle.damping_time)
+    } else {
+        "velocities set to zero after every step".to_string()
+    };
     println!(
-        "  settle       {duration} s before t = 0, at least {} steps: damped over {} s, \
+        "  settle       {duration} s before t = 0, at least {} steps: {damping}, \
          lattice jittered by {} spacings, {viscosity} (sph run --no-settle skips it)",
         fewest_steps(duration, largest_dt),
-        settle.damping_time,
         settle.jitter,
     );
 }

@@ -284,6 +284,20 @@ fn check_shows_a_builtin_scene_without_running_it() {
              --no-settle skips it)",
         ],
     );
+    // A packing: a settle with the velocities set to zero after every step.
+    let (packing_dir, path) = edited_scene("check_packing", |s| {
+        s["settle"] = serde_json::json!({"duration": 0.01, "damping_time": 0.0, "jitter": 0.05});
+    });
+    let out = sph(&packing_dir, &["check", arg(&path)]);
+    assert_success(&out);
+    assert_mentions(
+        &stdout(&out),
+        &[
+            "settle       0.01 s before t = 0, at least ",
+            " steps: velocities set to zero after \
+           every step, lattice jittered by 0.05 spacings, the materials' own viscosity",
+        ],
+    );
     assert!(!dir.join("out").exists(), "check writes nothing");
 }
 

@@ -385,9 +385,10 @@ pub enum PressureConfig {
 
 /// The scene's `settle`: the scene's own steps run for `duration` before `t = 0`, from the
 /// lattice displaced across gravity by up to `jitter` spacings per axis (a fixed sequence, so
-/// every run settles the same way), with the velocities damped by `exp(-dt / damping_time)` after each
-/// step and the Newtonian materials at `viscosity`. The run then starts from the settled
-/// positions at rest, at full gravity, with the pressure solver's state of the last step.
+/// every run settles the same way), with the velocities damped by `exp(-dt / damping_time)` after
+/// each step (set to zero when `damping_time` is 0) and the Newtonian materials at `viscosity`.
+/// The run then starts from the settled positions at rest, at full gravity, with the pressure
+/// solver's state of the last step.
 ///
 /// Why: the lattice is not a rest state of the SPH equations at a free surface. Its top layer
 /// sits on the layer below like a ball on a ball and gives way once perturbed (ARCHITECTURE.md,
@@ -398,7 +399,11 @@ pub enum PressureConfig {
 pub struct SettleConfig {
     /// Simulated time of the settling phase (s).
     pub duration: Real,
-    /// Time constant of the velocity damping (s).
+    /// Time constant of the velocity damping (s). Zero sets the velocities to zero after every
+    /// step: the particles then move only within each step, pushed by the pressure and, in a
+    /// periodic fluid with `pressure.transport_velocity`, by the transport shift, which packs
+    /// them evenly (the start of the Taylor-Green vortex at `Re = 100`,
+    /// `sph-sim/tests/taylor_green.rs`).
     #[serde(default = "default_settle_damping_time")]
     pub damping_time: Real,
     /// Largest initial displacement per axis, in particle spacings, across gravity (along

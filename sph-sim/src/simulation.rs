@@ -168,12 +168,15 @@ impl Simulation {
             self.world.clock.next_stop = Some(config.duration);
             let result = self.step().map(|stats| stats.dt);
             self.world.clock.next_stop = None;
-            let damping = (-result? / config.damping_time).exp();
-            self.world
-                .fluid
-                .velocity
-                .iter_mut()
-                .for_each(|v| *v *= damping);
+            let dt = result?;
+            let velocity = &mut self.world.fluid.velocity;
+            if config.damping_time > 0.0 {
+                let damping = (-dt / config.damping_time).exp();
+                velocity.iter_mut().for_each(|v| *v *= damping);
+            } else {
+                // A packing: the particles move only within each step.
+                velocity.fill(Vector::ZERO);
+            }
         }
         let fluid = &mut self.world.fluid;
         fluid.velocity.fill(Vector::ZERO);

@@ -1,6 +1,7 @@
 //! The scene's settling phase (`settle`, `sph_sim::scene::SettleConfig`): the run starts at
 //! `t = 0` from the settled positions at rest, the same on every build, with the materials'
-//! own viscosity; a checkpoint of a settled run resumes without settling again; bad settings
+//! own viscosity; a checkpoint of a settled run resumes without settling again; a packing
+//! (velocities set to zero after every step) evens a jittered periodic fluid; bad settings
 //! are refused with the field named. (That the settled tanks stay at rest is
 //! `tests/hydrostatic.rs`.)
 
@@ -94,4 +95,56 @@ fn bad_settings_are_refused_with_the_field_named() {
         };
         assert!(message.contains(field), "{field}: {message}");
     }
+}
+
+/// The spread (standard deviation over the mean) of the summed densities of a periodic cell of
+/// water, 12 particles a side and 6 thick, without gravity, carried by WCSPH with the transport
+/// velocity, after a packing (`damping_time` 0) that lasts `crossings` times the time sound
+/// takes to cross a spacing.
+fn density_spread_after_packing(crossings: Real) -> Real {
+    use sph_sim::scene::{PressureConfig, TransportVelocityConfig};
+    let (n, dx, c) = (12, 1.0e-4, 1.0);
+    let size = [n as Real * dx, n as Real * dx, 6.0 * dx];
+    let mut scene = Scene::builder("packing")
+        .particle_radius(0.5 * dx)
+        .kernel(sph_kernels::KernelChoice::WendlandC2, 3.0)
+        .gravity([0.0; 3])
+        .periodic([0.0; 3], size, [true; 3])
+        .material(sph_sim::Material::newtonian("water", 1000.0, 1.0e-6))
+        .fluid_box("water", [0.0; 3], size)
+        .end_time(1.0)
+        .max_speed(c)
+        .settle(SettleConfig {
+            duration: crossings * dx / c,
+            damping_time: 0.0,
+            jitter: 0.05,
+            viscosity: None,
+        })
+        .build()
+        .unwrap();
+    scene.pressure = PressureConfig::wcsph(c);
+    if let PressureConfig::Wcsph {
+        transport_velocity, ..
+    } = &mut scene.pressure
+    {
+        *transport_velocity = Some(TransportVelocityConfig::default());
+    }
+    let sim = Simulation::new(&scene).unwrap();
+    assert!(sim.fluid().velocity.iter().all(|v| *v == Vector::ZERO));
+    let rho = &sim.fluid().density;
+    let mean = rho.iter().sum::<Real>() / rho.len() as Real;
+    let var = rho.iter().map(|r| (r - mean).powi(2)).sum::<Real>() / rho.len() as Real;
+    var.sqrt() / mean
+}
+
+#[test]
+fn a_packing_with_the_velocities_held_at_zero_evens_a_jittered_periodic_fluid() {
+    // One crossing is about two steps: the jittered lattice, nearly as it was drawn.
+    let jittered = density_spread_after_packing(1.0);
+    let packed = density_spread_after_packing(120.0);
+    println!("density spread: jittered {jittered:.3e}, packed {packed:.3e}");
+    assert!(
+        packed < 0.5 * jittered,
+        "the packing did not even the spacing: {jittered:e} -> {packed:e}"
+    );
 }

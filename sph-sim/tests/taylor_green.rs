@@ -17,15 +17,18 @@
 //! per period at `Re = 10`), DFSPH at `Re = 100` (unstable), and `Re = 100` from the lattice.
 //! All come from the lattice deforming in the vortex's straining flow.
 //!
-//! The packed start of the `Re = 100` case: the lattice is jittered by up to 5% of a spacing
-//! each way and left to the transport shift alone for 300 steps (velocities held at zero),
-//! which spreads the particles evenly without a lattice's directions. From the lattice itself
+//! The packed start of the `Re = 100` case is the scene's own settling phase (`settle` with a
+//! `damping_time` of 0, as a user's scene would ask for it): the lattice is jittered by up to
+//! 5% of a spacing each way and left to the transport shift alone, with the velocities set to
+//! zero after every step, for the time sound takes to cross 120 spacings (300 steps of
+//! `0.4 dx / c_s`), which spreads the particles evenly without a lattice's directions. From the
+//! lattice itself
 //! the vortex strains the lattice until its rows give way, a rearrangement that costs up to 28%
 //! of the amplitude within the first fifth of a decay time (+5.8%, +19% and +0.9% decay-rate
 //! error at 20, 30 and 40 per period).
 
 use sph_sim::analytic::{taylor_green_decay_rate, taylor_green_velocity};
-use sph_sim::scene::{PressureConfig, Scene, TransportVelocityConfig};
+use sph_sim::scene::{PressureConfig, Scene, SettleConfig, TransportVelocityConfig};
 use sph_sim::{Material, Observer, Real, SimError, Simulation, StepStats, Vector};
 
 /// Side of the periodic cell (m).
@@ -34,8 +37,11 @@ const L: Real = 1.0e-3;
 const NU: Real = 1.0e-6;
 /// Support radius in particle spacings.
 const SUPPORT: Real = 3.0;
+/// Length of the packing, in spacings that sound crosses in that time.
+const PACK_CROSSINGS: Real = 120.0;
 
-/// The cell at `n` particles per period, and its amplitude `U`.
+/// The cell at `n` particles per period, and its amplitude `U`. With `transport`, WCSPH carries
+/// the particles with the transport velocity, and the scene packs them before the run.
 fn cell(n: usize, reynolds: Real, wcsph: bool, transport: bool) -> (Scene, Real) {
     let dx = L / n as Real;
     // The periodic z length must hold twice the support.
@@ -63,6 +69,12 @@ fn cell(n: usize, reynolds: Real, wcsph: bool, transport: bool) -> (Scene, Real)
     ) = (transport, &mut scene.pressure)
     {
         *transport_velocity = Some(TransportVelocityConfig::default());
+        scene.settle = Some(SettleConfig {
+            duration: PACK_CROSSINGS * dx / (10.0 * u0),
+            damping_time: 0.0,
+            jitter: 0.05,
+            viscosity: None,
+        });
     }
     (scene, u0)
 }
@@ -79,36 +91,11 @@ fn fitted_amplitude(sim: &Simulation) -> Real {
     num / den
 }
 
-/// Packs the particles: jitters the lattice by up to 5% of a spacing along each axis (a
-/// fixed sequence), then runs `steps` steps with the velocities held at zero, in which only
-/// the transport shift moves the particles.
-fn pack(sim: &mut Simulation, steps: usize) {
-    let dx = 2.0 * sim.world().params.particle_radius;
-    let per = sim.world().neighborhood.periodicity;
-    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut jitter = move || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((state >> 11) as Real / (1u64 << 53) as Real - 0.5) * 0.1 * dx
-    };
-    for x in &mut sim.world_mut().fluid.position {
-        *x = per.wrap(*x + Vector::new(jitter(), jitter(), jitter()));
-    }
-    for _ in 0..steps {
-        sim.step().expect("stable packing");
-        sim.world_mut().fluid.velocity.fill(Vector::ZERO);
-    }
-}
-
 /// The measured decay rate over one decay time, and the exact one (1/s). With `transport`,
 /// WCSPH carries the particles with the transport velocity, from a packed start.
 fn decay_rate(n: usize, reynolds: Real, wcsph: bool, transport: bool) -> (Real, Real) {
     let (scene, u0) = cell(n, reynolds, wcsph, transport);
-    let mut sim = Simulation::new(&scene).expect("valid scene");
-    if transport {
-        pack(&mut sim, 300);
-    }
+    let mut sim = Simulation::new(&scene).expect("valid scene and packing");
     let start = sim.time();
     {
         let f = &mut sim.world_mut().fluid;

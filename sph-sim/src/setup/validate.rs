@@ -56,7 +56,7 @@ pub(crate) fn validate(scene: &Scene, origin: &str) -> Result<Checked, SceneErro
     c.non_negative("gravity_ramp", scene.gravity_ramp)?;
     if let Some(settle) = &scene.settle {
         c.positive("settle.duration", settle.duration)?;
-        c.positive("settle.damping_time", settle.damping_time)?;
+        c.non_negative("settle.damping_time", settle.damping_time)?;
         if !(0.0..=0.25).contains(&settle.jitter) {
             return Err(c.err(
                 "settle.jitter",
