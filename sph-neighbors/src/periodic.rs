@@ -120,7 +120,7 @@ impl Periodicity {
             Vector::select(s.cmpge(half), Vector::ONE, Vector::ZERO)
                 - Vector::select(s.cmple(-half), Vector::ONE, Vector::ZERO)
         } else {
-            s.round()
+            rounded(s)
         };
         d - self.length * k
     }
@@ -152,5 +152,42 @@ impl Periodicity {
             .filter(|&a| self.periodic[a])
             .map(|a| self.length[a])
             .fold(Real::INFINITY, Real::min)
+    }
+}
+/// `s.round()`, kept out of line: the rounding intrinsic may be executed speculatively, so
+/// inlined into [`Periodicity::minimum_image`] the compiler evaluates it, a library call on
+/// x86-64's baseline, for every separation, not only the rare one of more than a period and a
+/// half.
+#[cold]
+#[inline(never)]
+fn rounded(s: Vector) -> Vector {
+    s.round()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The comparisons and the out-of-line fallback both give `d - L round(d / L)`, from
+    /// separations within a period to several periods away, halves included.
+    #[test]
+    fn minimum_image_is_the_rounded_image_at_any_distance() {
+        let periodicity = Periodicity::new(
+            Vector::new(-0.3, 0.0, 0.0),
+            Vector::new(0.7, 2.0, 0.5),
+            [true, false, true],
+        )
+        .unwrap();
+        let length = periodicity.length();
+        for k in -400..=400 {
+            let s = k as Real / 80.0;
+            let d = Vector::new(s * length.x, 3.0 * s, -s * length.z);
+            let expected = Vector::new(
+                d.x - length.x * (d.x / length.x).round(),
+                d.y,
+                d.z - length.z * (d.z / length.z).round(),
+            );
+            assert_eq!(periodicity.minimum_image(d), expected, "s = {s}");
+        }
     }
 }
