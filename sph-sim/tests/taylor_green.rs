@@ -22,10 +22,9 @@
 //! 5% of a spacing each way and left to the transport shift alone, with the velocities set to
 //! zero after every step, for the time sound takes to cross 120 spacings (300 steps of
 //! `0.4 dx / c_s`), which spreads the particles evenly without a lattice's directions. From the
-//! lattice itself
-//! the vortex strains the lattice until its rows give way, a rearrangement that costs up to 28%
-//! of the amplitude within the first fifth of a decay time (+5.8%, +19% and +0.9% decay-rate
-//! error at 20, 30 and 40 per period).
+//! lattice itself the vortex strains the lattice until its rows give way, a rearrangement that
+//! costs up to 28% of the amplitude within the first fifth of a decay time (+5.8%, +19% and
+//! +0.9% decay-rate error at 20, 30 and 40 per period).
 
 use sph_sim::analytic::{taylor_green_decay_rate, taylor_green_velocity};
 use sph_sim::scene::{PressureConfig, Scene, SettleConfig, TransportVelocityConfig};
