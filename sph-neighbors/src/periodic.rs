@@ -154,6 +154,7 @@ impl Periodicity {
             .fold(Real::INFINITY, Real::min)
     }
 }
+
 /// `s.round()`, kept out of line: the rounding intrinsic may be executed speculatively, so
 /// inlined into [`Periodicity::minimum_image`] the compiler evaluates it, a library call on
 /// x86-64's baseline, for every separation, not only the rare one of more than a period and a

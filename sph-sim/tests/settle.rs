@@ -1,7 +1,8 @@
 //! The scene's settling phase (`settle`, `sph_sim::scene::SettleConfig`): the run starts at
 //! `t = 0` from the settled positions at rest, the same on every build, with the materials'
 //! own viscosity; a checkpoint of a settled run resumes without settling again; a packing
-//! (velocities set to zero after every step) evens a jittered periodic fluid; bad settings
+//! (velocities set to zero after every step) does set them to zero and evens a jittered
+//! periodic fluid; bad settings
 //! are refused with the field named. (That the settled tanks stay at rest is
 //! `tests/hydrostatic.rs`.)
 
@@ -97,32 +98,50 @@ fn bad_settings_are_refused_with_the_field_named() {
     }
 }
 
+/// Speed of sound of the packing scenes (m/s).
+const SOUND: Real = 1.0;
+
+/// Water filling a periodic box of `size` at spacing `dx`, WCSPH with `SOUND`, the Wendland
+/// kernel at `support` spacings, a body force `gravity`, and a packing of `duration` from the
+/// lattice jittered by `jitter` spacings.
+fn packed_water(
+    dx: Real,
+    size: [Real; 3],
+    support: Real,
+    gravity: [Real; 3],
+    duration: Real,
+    jitter: Real,
+) -> Scene {
+    let mut scene = Scene::builder("packing")
+        .particle_radius(0.5 * dx)
+        .kernel(sph_kernels::KernelChoice::WendlandC2, support)
+        .gravity(gravity)
+        .periodic([0.0; 3], size, [true; 3])
+        .material(sph_sim::Material::newtonian("water", 1000.0, 1.0e-6))
+        .fluid_box("water", [0.0; 3], size)
+        .end_time(1.0)
+        .max_speed(SOUND)
+        .settle(SettleConfig {
+            duration,
+            damping_time: 0.0,
+            jitter,
+            viscosity: None,
+        })
+        .build()
+        .unwrap();
+    scene.pressure = sph_sim::scene::PressureConfig::wcsph(SOUND);
+    scene
+}
+
 /// The spread (standard deviation over the mean) of the summed densities of a periodic cell of
 /// water, 12 particles a side and 6 thick, without gravity, carried by WCSPH with the transport
 /// velocity, after a packing (`damping_time` 0) that lasts `crossings` times the time sound
 /// takes to cross a spacing.
 fn density_spread_after_packing(crossings: Real) -> Real {
     use sph_sim::scene::{PressureConfig, TransportVelocityConfig};
-    let (n, dx, c) = (12, 1.0e-4, 1.0);
+    let (n, dx) = (12, 1.0e-4);
     let size = [n as Real * dx, n as Real * dx, 6.0 * dx];
-    let mut scene = Scene::builder("packing")
-        .particle_radius(0.5 * dx)
-        .kernel(sph_kernels::KernelChoice::WendlandC2, 3.0)
-        .gravity([0.0; 3])
-        .periodic([0.0; 3], size, [true; 3])
-        .material(sph_sim::Material::newtonian("water", 1000.0, 1.0e-6))
-        .fluid_box("water", [0.0; 3], size)
-        .end_time(1.0)
-        .max_speed(c)
-        .settle(SettleConfig {
-            duration: crossings * dx / c,
-            damping_time: 0.0,
-            jitter: 0.05,
-            viscosity: None,
-        })
-        .build()
-        .unwrap();
-    scene.pressure = PressureConfig::wcsph(c);
+    let mut scene = packed_water(dx, size, 3.0, [0.0; 3], crossings * dx / SOUND, 0.05);
     if let PressureConfig::Wcsph {
         transport_velocity, ..
     } = &mut scene.pressure
@@ -146,5 +165,36 @@ fn a_packing_with_the_velocities_held_at_zero_evens_a_jittered_periodic_fluid() 
     assert!(
         packed < 0.5 * jittered,
         "the packing did not even the spacing: {jittered:e} -> {packed:e}"
+    );
+}
+
+#[test]
+fn a_packing_sets_the_velocities_to_zero_after_every_step() {
+    // A fully periodic lattice under a body force along x, not jittered: the pressure pushes
+    // no particle, so each step moves every particle by `dt^2 g` when the velocities are set
+    // to zero after it, in all `T dt_max g` at most, against `g T^2 / 2` in free fall.
+    let (dx, g, duration) = (1.0e-4, 1.0, 0.01);
+    let size = [8.0 * dx; 3];
+    let scene = packed_water(dx, size, 2.0, [g, 0.0, 0.0], duration, 0.0);
+    let mut lattice = scene.clone();
+    lattice.settle = None;
+    let before = positions_by_id(&Simulation::new(&lattice).unwrap());
+    let after = positions_by_id(&Simulation::new(&scene).unwrap());
+    let period = size[0];
+    let mean_shift = before
+        .iter()
+        .zip(&after)
+        .map(|(a, b)| {
+            let d = b.x - a.x;
+            d - period * (d / period).round()
+        })
+        .sum::<Real>()
+        / before.len() as Real;
+    let free_fall = 0.5 * g * duration * duration;
+    println!("mean shift along the force {mean_shift:e} m, free fall {free_fall:e} m");
+    assert!(mean_shift > 0.0, "the force did not move the particles");
+    assert!(
+        mean_shift < 0.05 * free_fall,
+        "the velocities were kept: {mean_shift:e} against free fall {free_fall:e}"
     );
 }
