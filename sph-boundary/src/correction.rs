@@ -2,6 +2,7 @@
 
 use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
+use sph_neighbors::parallel::CHUNK;
 use sph_neighbors::{NeighborLists, Periodicity};
 
 use crate::BoundaryParticles;
@@ -56,6 +57,7 @@ pub fn correct_positions(
     check_lengths(fluid_positions.len(), fluid_boundary_neighbors, boundary);
     fluid_positions
         .par_iter_mut()
+        .with_min_len(CHUNK)
         .enumerate()
         .map(|(i, x)| {
             let neighbors = fluid_boundary_neighbors.neighbors(i);
@@ -96,6 +98,7 @@ pub fn correct_positions_and_velocities(
     fluid_positions
         .par_iter_mut()
         .zip(fluid_velocities.par_iter_mut())
+        .with_min_len(CHUNK)
         .enumerate()
         .map(|(i, (x, v))| {
             let neighbors = fluid_boundary_neighbors.neighbors(i);

@@ -329,6 +329,7 @@ impl MirrorWalls {
         positions
             .par_iter_mut()
             .zip(velocities.par_iter_mut())
+            .with_min_len(sph_neighbors::parallel::CHUNK)
             .map(|(x, v)| {
                 let mut moved = false;
                 for b in &self.boxes {

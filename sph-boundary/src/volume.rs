@@ -2,6 +2,7 @@
 
 use rayon::prelude::*;
 use sph_kernels::Kernel;
+use sph_neighbors::parallel::CHUNK;
 use sph_neighbors::{NeighborLists, Periodicity};
 
 use crate::BoundaryParticles;
@@ -42,6 +43,7 @@ pub fn compute_volumes<K: Kernel>(
     boundary
         .volume
         .par_iter_mut()
+        .with_min_len(CHUNK)
         .enumerate()
         .for_each(|(b, v)| {
             let xb = positions[b];

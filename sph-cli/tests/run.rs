@@ -207,7 +207,11 @@ fn verbose_prints_settings_and_stage_table() {
 fn thread_count_does_not_change_the_results() {
     let dir = scratch("determinism");
     let mut scene = small_dam_break();
-    scene["end_time"] = serde_json::json!(0.2);
+    // Loops over fewer than twice the parallel grain run on the calling thread whatever the
+    // thread count, so the column must be large enough to be split into several tasks: at
+    // r = 5 mm it holds 20 x 30 x 10 = 6,000 particles (checked below).
+    scene["particle_radius"] = serde_json::json!(0.005);
+    scene["end_time"] = serde_json::json!(0.1);
     let path = write_scene(&dir, "dam.json", &scene);
     let outs: Vec<_> = ["1", "2"]
         .iter()
@@ -231,7 +235,18 @@ fn thread_count_does_not_change_the_results() {
         .collect();
 
     let (a, b) = (frame_files(&outs[0]), frame_files(&outs[1]));
-    assert_eq!(a.len(), 21);
+    assert_eq!(a.len(), 11);
+    let first = std::fs::read(&a[0]).unwrap();
+    let header = String::from_utf8_lossy(&first[..first.len().min(4096)]);
+    let vertices: usize = header
+        .lines()
+        .find_map(|l| l.strip_prefix("element vertex "))
+        .and_then(|n| n.trim().parse().ok())
+        .expect("vertex count in the PLY header");
+    assert!(
+        vertices >= 4 * sph_sim::neighbors::parallel::CHUNK,
+        "{vertices} particles do not split into several parallel tasks"
+    );
     assert_eq!(a.len(), b.len());
     for (fa, fb) in a.iter().zip(&b) {
         assert_eq!(fa.file_name(), fb.file_name());

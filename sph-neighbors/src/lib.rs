@@ -7,6 +7,7 @@
 //! - [`Periodicity`]: periodic axes and the minimum image.
 //! - [`morton`]: z-order reordering of particle arrays for memory locality.
 //! - [`oracle`]: brute-force reference, for tests only.
+//! - [`parallel`]: the grain of the parallel loops over particles.
 //!
 //! ```
 //! use sph_kernels::math::{Real, Vector, vector};
@@ -42,6 +43,7 @@ pub mod grid;
 mod lists;
 pub mod morton;
 pub mod oracle;
+pub mod parallel;
 mod periodic;
 
 pub use error::{NeighborError, check_finite};

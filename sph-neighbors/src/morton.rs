@@ -23,6 +23,7 @@ use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
 use crate::NeighborError;
+use crate::parallel::CHUNK;
 
 /// Bits per axis of a Morton key.
 pub(crate) const MORTON_BITS: u32 = 21;
@@ -84,6 +85,7 @@ pub fn morton_permutation(positions: &[Vector], cell_size: Real) -> Vec<u32> {
     let inv = 1.0 / cell_size;
     let lowest = positions
         .par_iter()
+        .with_min_len(CHUNK)
         .filter(|p| p.is_finite())
         .map(|p| *p * inv)
         .reduce(|| Vector::splat(Real::INFINITY), |a, b| a.min(b));
@@ -101,20 +103,30 @@ pub fn morton_permutation(positions: &[Vector], cell_size: Real) -> Vec<u32> {
         // Key and index packed in one word: sorting the words sorts by key, then by index.
         let mut packed: Vec<u64> = positions
             .par_iter()
+            .with_min_len(CHUNK)
             .enumerate()
             .map(|(i, p)| (key_of(p) << idx_bits) | i as u64)
             .collect();
         packed.par_sort_unstable();
         let mask = (1u64 << idx_bits) - 1;
-        packed.par_iter().map(|&v| (v & mask) as u32).collect()
+        packed
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&v| (v & mask) as u32)
+            .collect()
     } else {
         let mut pairs: Vec<(u64, u32)> = positions
             .par_iter()
+            .with_min_len(CHUNK)
             .enumerate()
             .map(|(i, p)| (key_of(p), i as u32))
             .collect();
         pairs.par_sort_unstable();
-        pairs.par_iter().map(|&(_, i)| i).collect()
+        pairs
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&(_, i)| i)
+            .collect()
     }
 }
 
@@ -173,7 +185,11 @@ pub fn apply_permutation<T: Copy + Send + Sync>(
             reason: format!("permutation length differs from the data length {n}"),
         });
     }
-    if let Some(k) = perm.par_iter().position_first(|&p| p as usize >= n) {
+    if let Some(k) = perm
+        .par_iter()
+        .with_min_len(CHUNK)
+        .position_first(|&p| p as usize >= n)
+    {
         return Err(NeighborError::InvalidPermutation {
             len: n,
             reason: format!("entry {k} is {}, out of range", perm[k]),
@@ -181,7 +197,11 @@ pub fn apply_permutation<T: Copy + Send + Sync>(
     }
     scratch.clear();
     let src: &[T] = data;
-    scratch.par_extend(perm.par_iter().map(|&p| src[p as usize]));
+    scratch.par_extend(
+        perm.par_iter()
+            .with_min_len(CHUNK)
+            .map(|&p| src[p as usize]),
+    );
     std::mem::swap(data, scratch);
     Ok(())
 }

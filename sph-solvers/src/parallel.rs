@@ -6,8 +6,9 @@
 use rayon::prelude::*;
 use sph_kernels::math::Real;
 
-/// Particles per work item of the parallel loops over particles.
-pub const CHUNK: usize = 1024;
+/// Particles per work item of the parallel loops over particles: the grain shared with the
+/// neighbour search, which explains it.
+pub use sph_neighbors::parallel::CHUNK;
 
 /// Sum of `f(i)` over `0..n`, identical for any number of threads: partial sums over fixed
 /// chunks of [`CHUNK`] indices, then added in chunk order.

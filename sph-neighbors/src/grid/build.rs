@@ -11,6 +11,7 @@ use super::cells::{AxisMap, MAX_ABS_CELL, MAX_EXTENT, rel_cell};
 use super::queries::Scratch;
 use super::table::EMPTY_ENTRY;
 use crate::morton::morton_encode;
+use crate::parallel::CHUNK;
 use crate::{NeighborError, Periodicity, check_finite};
 
 /// Target number of particles per work chunk of the self query.
@@ -175,6 +176,7 @@ impl CompactHashGrid {
         // Pass 1: validation and the bounds of the cell coordinates on non-periodic axes.
         let bounds = positions
             .par_iter()
+            .with_min_len(CHUNK)
             .fold(
                 || Bounds::EMPTY,
                 |mut b, p| {
@@ -247,6 +249,7 @@ impl CompactHashGrid {
             self.packed.par_extend(
                 positions
                     .par_iter()
+                    .with_min_len(CHUNK)
                     .enumerate()
                     .map(|(i, p)| (key_of(p) << idx_bits) | i as u64),
             );
@@ -257,40 +260,56 @@ impl CompactHashGrid {
             } else {
                 u64::MAX >> (64 - idx_bits)
             };
-            self.sorted
-                .par_extend(packed.par_iter().map(|&v| (v & mask) as u32));
+            self.sorted.par_extend(
+                packed
+                    .par_iter()
+                    .with_min_len(CHUNK)
+                    .map(|&v| (v & mask) as u32),
+            );
             self.cell_start.par_extend(
                 packed
                     .par_iter()
+                    .with_min_len(CHUNK)
                     .enumerate()
                     .filter(|&(s, &v)| s == 0 || (v >> idx_bits) != (packed[s - 1] >> idx_bits))
                     .map(|(s, _)| s as u32),
             );
             let starts: &[u32] = &self.cell_start;
-            self.cell_key
-                .par_extend(starts.par_iter().map(|&s| packed[s as usize] >> idx_bits));
+            self.cell_key.par_extend(
+                starts
+                    .par_iter()
+                    .with_min_len(CHUNK)
+                    .map(|&s| packed[s as usize] >> idx_bits),
+            );
         } else {
             self.packed.clear();
             self.pairs.clear();
             self.pairs.par_extend(
                 positions
                     .par_iter()
+                    .with_min_len(CHUNK)
                     .enumerate()
                     .map(|(i, p)| (key_of(p), i as u32)),
             );
             self.pairs.par_sort_unstable();
             let pairs: &[(u64, u32)] = &self.pairs;
-            self.sorted.par_extend(pairs.par_iter().map(|&(_, i)| i));
+            self.sorted
+                .par_extend(pairs.par_iter().with_min_len(CHUNK).map(|&(_, i)| i));
             self.cell_start.par_extend(
                 pairs
                     .par_iter()
+                    .with_min_len(CHUNK)
                     .enumerate()
                     .filter(|&(s, v)| s == 0 || v.0 != pairs[s - 1].0)
                     .map(|(s, _)| s as u32),
             );
             let starts: &[u32] = &self.cell_start;
-            self.cell_key
-                .par_extend(starts.par_iter().map(|&s| pairs[s as usize].0));
+            self.cell_key.par_extend(
+                starts
+                    .par_iter()
+                    .with_min_len(CHUNK)
+                    .map(|&s| pairs[s as usize].0),
+            );
         }
         self.cell_start.push(n as u32);
 
@@ -304,6 +323,7 @@ impl CompactHashGrid {
                 .zip(sy.par_iter_mut())
                 .zip(sz.par_iter_mut())
                 .zip(self.sorted.par_iter())
+                .with_min_len(CHUNK)
                 .for_each(|(((x, y), z), &i)| {
                     let p = positions[i as usize];
                     (*x, *y, *z) = (p.x, p.y, p.z);
@@ -311,8 +331,11 @@ impl CompactHashGrid {
         }
 
         let periodicity = self.periodicity;
-        self.wrapped =
-            !periodicity.is_periodic() || positions.par_iter().all(|&p| periodicity.wrap(p) == p);
+        self.wrapped = !periodicity.is_periodic()
+            || positions
+                .par_iter()
+                .with_min_len(CHUNK)
+                .all(|&p| periodicity.wrap(p) == p);
 
         self.fill_table();
         let cells = self.cell_key.len();

@@ -9,6 +9,7 @@ use super::CompactHashGrid;
 use super::build::check_positive;
 use super::scan::{Search, Worker};
 use crate::morton::morton_decode;
+use crate::parallel::CHUNK;
 use crate::{NeighborError, NeighborLists, check_finite};
 
 /// Number of query points per work chunk of the cross query.
@@ -190,7 +191,11 @@ impl CompactHashGrid {
         if m >= u32::MAX as usize {
             return Err(NeighborError::TooManyParticles { count: m });
         }
-        if query_positions.par_iter().any(|p| !p.is_finite()) {
+        if query_positions
+            .par_iter()
+            .with_min_len(CHUNK)
+            .any(|p| !p.is_finite())
+        {
             check_finite(query_positions)?;
         }
         let search = Search {
@@ -207,6 +212,7 @@ impl CompactHashGrid {
             .par_chunks_mut(QUERY_CHUNK)
             .zip(query_positions.par_chunks(QUERY_CHUNK))
             .zip(scratch.bufs.par_iter_mut())
+            .with_min_len(CHUNK / QUERY_CHUNK)
             .for_each(|((counts, queries), buf)| {
                 buf.clear();
                 let mut w = Worker::new();

@@ -1,5 +1,7 @@
 //! The `stability` stage: stops a run that went unstable.
 
+use sph_solvers::parallel;
+
 use super::{Access, Field, Stage};
 use crate::{InstabilityError, SimError, StepStats, World};
 
@@ -30,15 +32,20 @@ impl Stage for StabilityCheck {
         let limit = world.params.max_speed;
         let per = world.neighborhood.periodicity;
         let domain = world.params.domain;
-        let problem = (0..f.len()).into_par_iter().find_first(|&i| {
-            let (x, v) = (f.position[i], f.velocity[i]);
-            !x.is_finite()
-                || !v.is_finite()
-                || v.length() > limit
-                || domain.is_some_and(|d| {
-                    (0..3).any(|a| !per.is_axis_periodic(a) && (x[a] < d.min[a] || x[a] > d.max[a]))
-                })
-        });
+        let problem = (0..f.len())
+            .into_par_iter()
+            .with_min_len(parallel::CHUNK)
+            .find_first(|&i| {
+                let (x, v) = (f.position[i], f.velocity[i]);
+                !x.is_finite()
+                    || !v.is_finite()
+                    || v.length() > limit
+                    || domain.is_some_and(|d| {
+                        (0..3).any(|a| {
+                            !per.is_axis_periodic(a) && (x[a] < d.min[a] || x[a] > d.max[a])
+                        })
+                    })
+            });
         if let Some(i) = problem {
             let (x, v) = (f.position[i], f.velocity[i]);
             let reason = if !x.is_finite() || !v.is_finite() {

@@ -484,6 +484,7 @@ impl Dfsph {
                 kappa
                     .par_iter_mut()
                     .zip(increment.par_iter())
+                    .with_min_len(CHUNK)
                     .enumerate()
                     .for_each(|(i, (kappa, dk))| *kappa -= dk * rho[i]);
                 break error;
@@ -513,6 +514,7 @@ impl Dfsph {
     ) {
         let lowest = kappa
             .par_iter()
+            .with_min_len(CHUNK)
             .copied()
             .reduce(|| Real::INFINITY, Real::min)
             - floor;
@@ -524,6 +526,7 @@ impl Dfsph {
         increment
             .par_iter_mut()
             .zip(kappa.par_iter_mut())
+            .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, (dk, kappa))| {
                 *kappa -= lowest;
@@ -683,6 +686,7 @@ impl PressureSolver for Dfsph {
             .pressure
             .par_iter_mut()
             .zip(self.kappa.par_iter())
+            .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, (p, kappa))| *p = (kappa - background) * rho[i] * scale);
         check_finite("pressure", &fluid.pressure, &fluid.id)?;
@@ -692,9 +696,13 @@ impl PressureSolver for Dfsph {
         total.clear();
         total.resize(n, 0.0);
         let (kappa, kappa_v) = (&self.kappa, &self.kappa_v);
-        total.par_iter_mut().enumerate().for_each(|(i, t)| {
-            *t = (kappa[i] + if with_v { kappa_v[i] } else { 0.0 }) / rho[i];
-        });
+        total
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, t)| {
+                *t = (kappa[i] + if with_v { kappa_v[i] } else { 0.0 }) / rho[i];
+            });
         self.boundary_force = boundary_force(fluid, ctx, &total, Some(&self.ghost_body), 1.0);
         self.total = total;
         Ok(SolveReport { iterations, error })

@@ -4,6 +4,7 @@ use rayon::prelude::*;
 use sph_kernels::math::{Real, Vector};
 
 use super::{PressureSolver, SolveReport, boundary_force, check_finite, ghost_body_pressure};
+use crate::parallel::CHUNK;
 use crate::{FluidParticles, SolverError, StepContext};
 
 /// Parameters of [`Wcsph`].
@@ -111,6 +112,7 @@ impl PressureSolver for Wcsph {
         fluid
             .pressure
             .par_iter_mut()
+            .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, p)| {
                 let b = rest[i] * c2 / gamma;
@@ -122,10 +124,15 @@ impl PressureSolver for Wcsph {
             let lowest = fluid
                 .pressure
                 .par_iter()
+                .with_min_len(CHUNK)
                 .copied()
                 .reduce(|| Real::INFINITY, Real::min);
             if lowest < 0.0 {
-                fluid.pressure.par_iter_mut().for_each(|p| *p -= lowest);
+                fluid
+                    .pressure
+                    .par_iter_mut()
+                    .with_min_len(CHUNK)
+                    .for_each(|p| *p -= lowest);
             }
         }
         super::fit(&mut self.p_over_rho2, fluid.len());
@@ -137,6 +144,7 @@ impl PressureSolver for Wcsph {
         let (p, rho) = (&fluid.pressure, &fluid.density);
         self.p_over_rho2
             .par_iter_mut()
+            .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, k)| *k = (p[i] + rest[i] * background) / (rho[i] * rho[i]));
         Ok(SolveReport::default())
@@ -155,7 +163,7 @@ impl PressureSolver for Wcsph {
         fluid
             .velocity
             .par_iter_mut()
-            .with_min_len(crate::parallel::CHUNK)
+            .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, v)| {
                 let mut a = Vector::ZERO;
