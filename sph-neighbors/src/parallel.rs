@@ -5,8 +5,9 @@
 //! pool while the caller waits, which costs tens of microseconds. A scene of a few hundred
 //! particles runs dozens of loops per step of a few microseconds each, so the handoffs would
 //! cost more than the work. Measured on a Bingham channel of 480 fluid particles (the
-//! `rheology_channel` tests' lower resolution, 0.3 s): 17.2 s on two threads with the loops
-//! split freely, 10.2 s when run on one thread, and 10.9 s on two threads with this grain.
+//! `rheology_channel` tests' lower resolution, 0.3 s, run by a throwaway copy of that test):
+//! 17.2 s on two threads with the loops split freely, 10.2 s inside a one-thread pool, and
+//! 10.9 s on two threads with this grain.
 //!
 //! Loops over particles therefore never give a task fewer than [`CHUNK`] particles
 //! (`with_min_len`): a loop over fewer than `2 CHUNK` particles is not split and runs on the

@@ -2,9 +2,8 @@
 //! `t = 0` from the settled positions at rest, the same on every build, with the materials'
 //! own viscosity; a checkpoint of a settled run resumes without settling again; a packing
 //! (velocities set to zero after every step) does set them to zero and evens a jittered
-//! periodic fluid; bad settings
-//! are refused with the field named. (That the settled tanks stay at rest is
-//! `tests/hydrostatic.rs`.)
+//! periodic fluid; bad settings are refused with the field named. (That the settled tanks stay
+//! at rest is `tests/hydrostatic.rs`.)
 
 use sph_sim::scene::{Scene, SettleConfig};
 use sph_sim::{Real, Simulation, Vector, scenes};
@@ -179,15 +178,13 @@ fn a_packing_sets_the_velocities_to_zero_after_every_step() {
     let mut lattice = scene.clone();
     lattice.settle = None;
     let before = positions_by_id(&Simulation::new(&lattice).unwrap());
-    let after = positions_by_id(&Simulation::new(&scene).unwrap());
-    let period = size[0];
+    let packed = Simulation::new(&scene).unwrap();
+    let after = positions_by_id(&packed);
+    let periodicity = packed.world().neighborhood.periodicity;
     let mean_shift = before
         .iter()
         .zip(&after)
-        .map(|(a, b)| {
-            let d = b.x - a.x;
-            d - period * (d / period).round()
-        })
+        .map(|(&a, &b)| periodicity.separation(b, a).x)
         .sum::<Real>()
         / before.len() as Real;
     let free_fall = 0.5 * g * duration * duration;
