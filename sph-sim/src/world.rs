@@ -62,10 +62,12 @@ pub struct Clock {
     /// Current step size (s): the previous step's until the `time-step` stage chooses anew.
     pub dt: Real,
     /// The step the CFL condition and the pressure solver alone would allow (s), chosen with
-    /// `dt` by the `time-step` stage; longer than `dt` when a viscous bound is the binding one.
+    /// `dt` by the `time-step` stage, and shortened in the same ratio when `dt` lands on
+    /// [`Clock::next_stop`]; longer than `dt` only when a viscous bound is the binding one.
     pub flow_dt: Real,
     /// Time the current step must not pass (the next frame or the end of the run), if any,
-    /// set by [`crate::Simulation::run`]; the adaptive step is shortened to land on it.
+    /// set by [`crate::Simulation::run`]; the adaptive step (and `flow_dt`) is shortened to
+    /// land on it.
     pub next_stop: Option<Real>,
     /// Iterations of the constant-density solve in the previous step: written by
     /// [`crate::Simulation::step`] from the step's statistics, read by the `time-step` stage to

@@ -4,8 +4,10 @@
 //! The built-in `hydrostatic` scene: a column 0.4 m deep over a 0.2 x 0.2 m floor, periodic
 //! sideways (an infinitely wide tank) or closed by four side walls, gravity ramped up over 0.3 s
 //! and a viscosity of 0.01 m^2/s. The runs last 10 s: a mode that grows from round-off needs
-//! seconds to show. Pressures and the floor force are averaged over the last 0.2 s of the
-//! run; pressures are read through the SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
+//! seconds to show. They step as `sph run` does (`Simulation::run`, at the scene's 20 frames
+//! per second), so that the steps shortened to land on a frame are measured too. Pressures and
+//! the floor force are averaged over the last 0.2 s of the run; pressures are read through the
+//! SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
 //! In every run, DFSPH and WCSPH, the residual speed is asserted below `1e-3 sqrt(g H)` in
 //! every second from 1 s on, and the kinetic energy not growing; in every run but the closed
@@ -19,7 +21,7 @@
 
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_sim::scene::{Boundary, PressureConfig, Scene, SettleConfig};
-use sph_sim::{Real, Simulation, Vector, scenes};
+use sph_sim::{Observer, Real, SimError, Simulation, StepStats, Vector, scenes};
 
 const G: Real = 9.81;
 const DEPTH: Real = 0.4;
@@ -99,43 +101,78 @@ fn tank(closed: bool) -> Scene {
     scene
 }
 
+/// What the steps of a run record, read after every step.
+struct Recorder {
+    n: usize,
+    end_time: Real,
+    p_sum: Vec<Real>,
+    samples: usize,
+    floor: Real,
+    iterations: usize,
+    steps: usize,
+    speed_per_second: Vec<Real>,
+    window: Real,
+    energy_per_second: Vec<Real>,
+    energy_window: Real,
+}
+
+impl Observer for Recorder {
+    fn on_step(&mut self, sim: &Simulation, s: &StepStats) -> Result<(), SimError> {
+        self.iterations += s.pressure_iterations;
+        self.steps += 1;
+        let t = sim.time();
+        if t > 1.0 {
+            self.window = self.window.max(s.max_speed);
+            self.energy_window = self.energy_window.max(s.kinetic_energy);
+        }
+        if t >= (self.speed_per_second.len() + 2) as Real - 1e-9 {
+            self.speed_per_second.push(self.window);
+            self.energy_per_second.push(self.energy_window);
+            self.window = 0.0;
+            self.energy_window = 0.0;
+        }
+        if t > self.end_time - 0.2 {
+            let f = sim.fluid();
+            for i in 0..self.n {
+                self.p_sum[f.id[i] as usize] += f.pressure[i];
+            }
+            self.floor += -s.boundary_force.y;
+            self.samples += 1;
+        }
+        Ok(())
+    }
+}
+
+/// Runs the scene as `sph run` does (`Simulation::run`, whose steps land on the scene's frame
+/// times) and measures the outcome.
 fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) -> Outcome {
     scene.pressure = pressure;
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let n = sim.fluid().len();
-    let mut p_sum = vec![0.0; n];
-    let mut samples = 0usize;
-    let mut floor = 0.0;
-    let mut iterations = 0usize;
-    let mut steps = 0usize;
-    let mut speed_per_second = Vec::new();
-    let mut window: Real = 0.0;
-    let mut energy_per_second = Vec::new();
-    let mut energy_window: Real = 0.0;
-    while sim.time() < end_time - 1e-9 {
-        let s = sim.step().expect("stable").clone();
-        iterations += s.pressure_iterations;
-        steps += 1;
-        let t = sim.time();
-        if t > 1.0 {
-            window = window.max(s.max_speed);
-            energy_window = energy_window.max(s.kinetic_energy);
-        }
-        if t >= (speed_per_second.len() + 2) as Real - 1e-9 {
-            speed_per_second.push(window);
-            energy_per_second.push(energy_window);
-            window = 0.0;
-            energy_window = 0.0;
-        }
-        if t > end_time - 0.2 {
-            let f = sim.fluid();
-            for i in 0..n {
-                p_sum[f.id[i] as usize] += f.pressure[i];
-            }
-            floor += -s.boundary_force.y;
-            samples += 1;
-        }
-    }
+    let mut recorder = Recorder {
+        n,
+        end_time,
+        p_sum: vec![0.0; n],
+        samples: 0,
+        floor: 0.0,
+        iterations: 0,
+        steps: 0,
+        speed_per_second: Vec::new(),
+        window: 0.0,
+        energy_per_second: Vec::new(),
+        energy_window: 0.0,
+    };
+    sim.run(end_time, &mut recorder).expect("stable");
+    let Recorder {
+        p_sum,
+        samples,
+        floor,
+        iterations,
+        steps,
+        speed_per_second,
+        energy_per_second,
+        ..
+    } = recorder;
     let f = sim.fluid();
     let h = scene.support_radius();
     let volumes: Vec<Real> = (0..n).map(|i| f.mass[i] / f.density[i]).collect();
@@ -390,7 +427,7 @@ fn wcsph_periodic_tank() {
 /// falls, but its largest speed does not: one particle of the top layer next to a side wall
 /// still creeps after the 8 s of settling, sideways along the surface, from 2.2e-4 m/s in the
 /// second second to 3.0e-4 m/s in the tenth (a tenth of a spacing in 10 s). Run on for 30 s
-/// (a throwaway copy of this test), that particle's speed peaks at 3.2e-4 m/s at 12 s and falls
+/// (a throwaway copy of this test, stepped without frames), that particle's speed peaks at 3.2e-4 m/s at 12 s and falls
 /// to 1.9e-4 m/s by 22 s, while the kinetic energy falls throughout (at the end of the tenth
 /// second to 58% of its value at 1 s, of the twenty-second to 30%): a slow rearrangement that
 /// the settling has not finished, not a growing mode. The largest speed's own criterion is
@@ -419,4 +456,55 @@ fn wcsph_full_closed_box() {
     report("WCSPH full box", &o);
     assert_pressure_floor_containment(&o, 0.10, true);
     assert_at_rest(&o, FULL_HEIGHT);
+}
+
+/// A step shortened to land on a frame (`Simulation::run`, as `sph run` steps) is the flow's own
+/// step: the constant-density solve removes the whole density error in it. When it counted as a
+/// step that a viscous bound had shortened, only part of the error already present was
+/// removed, that part fell below the tolerance, the solve stopped after its warm start (half
+/// the previous pressure) and the column fell for two steps: the periodic tank from the lattice
+/// at 50 frames per second moved at up to 1.85e-2 m/s from 0.35 s to 0.6 s (after its gravity
+/// ramp), 6.1e-4 m/s since. Every step of that interval stays below VALIDATION.md's
+/// `1e-3 sqrt(g H)`.
+#[test]
+fn dfsph_tank_holds_still_across_frame_steps() {
+    struct Largest {
+        from: Real,
+        speed: Real,
+        landed: usize,
+        last_dt: Real,
+    }
+    impl Observer for Largest {
+        fn on_step(&mut self, sim: &Simulation, s: &StepStats) -> Result<(), SimError> {
+            if sim.time() > self.from {
+                self.speed = self.speed.max(s.max_speed);
+                self.landed += usize::from(s.dt < 0.9 * self.last_dt);
+            }
+            self.last_dt = s.dt;
+            Ok(())
+        }
+    }
+    let mut scene = unsettled(tank(false));
+    scene.pressure = PressureConfig::dfsph();
+    scene.fps = 50.0;
+    let mut sim = Simulation::new(&scene).expect("valid scene");
+    let mut largest = Largest {
+        from: 0.35,
+        speed: 0.0,
+        landed: 0,
+        last_dt: 0.0,
+    };
+    sim.run(0.6, &mut largest).expect("stable");
+    let tolerance = 1e-3 * (G * DEPTH).sqrt();
+    println!(
+        "DFSPH periodic tank at 50 frames per second: largest speed {:.2e} m/s from 0.35 s \
+         to 0.6 s, {} steps shortened to land",
+        largest.speed, largest.landed
+    );
+    assert!(largest.landed >= 10, "{} landing steps", largest.landed);
+    assert!(
+        largest.speed < tolerance,
+        "largest speed {} m/s above {tolerance}",
+        largest.speed
+    );
 }

@@ -38,9 +38,10 @@ pub struct StepContext<'a> {
     /// Time step size of the step (s).
     pub dt: Real,
     /// The step the flow alone would allow (s): the CFL condition and the pressure solver's
-    /// bounds, without the viscous bound. Equal to `dt` unless an explicit viscosity forces a
-    /// shorter step; the density solver spreads the removal of an accumulated density error
-    /// over this time (see `DfsphParams`).
+    /// bounds, without the viscous bound (a step shortened to land on a frame is shortened
+    /// here in the same ratio). Equal to `dt` unless an explicit viscosity forces a shorter step; the density
+    /// solver spreads the removal of an accumulated density error over this time (see
+    /// `DfsphParams`).
     pub flow_dt: Real,
     /// Body force per unit mass acting in the step (gravity, m/s^2).
     pub body_force: Vector,

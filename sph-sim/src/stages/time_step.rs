@@ -95,18 +95,56 @@ impl Stage for TimeStepSelection {
         self.chosen = world.clock.dt;
         // Land on the next frame or the end of the run rather than step past it (adaptive
         // stepping only; a fixed step stays fixed). A remainder below 1% of the step is merged
-        // into the step before, so no sliver steps arise.
+        // into the step before, so no sliver steps arise. The flow's own step is shortened in
+        // the same ratio: a step shortened to land is not one that a viscous bound made
+        // shorter, and the constant-density solve removes the same share of the density error
+        // present in it as in the steps around it (ARCHITECTURE.md, "Removing a density error
+        // over the flow's step").
         if let (sph_solvers::TimeStepping::Adaptive { .. }, Some(stop)) =
             (world.params.time_stepping, world.clock.next_stop)
         {
             let remaining = stop - world.clock.time;
-            if remaining > 0.0 && remaining < 1.01 * world.clock.dt {
-                world.clock.dt = remaining;
-            } else if remaining > 0.0 && remaining < 2.0 * world.clock.dt {
-                world.clock.dt = 0.5 * remaining;
+            let clock = &mut world.clock;
+            let landed = landing(clock.dt, remaining);
+            if landed != clock.dt && clock.dt > 0.0 {
+                // The ratio first: exactly 1 when no viscous bound binds.
+                let ratio = clock.flow_dt / clock.dt;
+                clock.dt = landed;
+                clock.flow_dt = ratio * landed;
             }
         }
         stats.dt = world.clock.dt;
         Ok(())
+    }
+}
+
+/// The step `dt` made to land on a stop `remaining` ahead: the whole remainder when it is
+/// within 1% of a step (up to 1% longer than `dt`, so that no sliver step follows), half of it
+/// when it is within two steps, `dt` itself otherwise.
+fn landing(dt: Real, remaining: Real) -> Real {
+    if remaining > 0.0 && remaining < 1.01 * dt {
+        remaining
+    } else if remaining > 0.0 && remaining < 2.0 * dt {
+        0.5 * remaining
+    } else {
+        dt
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::landing;
+
+    #[test]
+    fn a_step_lands_on_the_stop_without_leaving_a_sliver() {
+        let dt = 1e-3;
+        // Within 1% of a step: the whole remainder, even a little longer than the step.
+        assert_eq!(landing(dt, 1.005e-3), 1.005e-3);
+        assert_eq!(landing(dt, 0.4e-3), 0.4e-3);
+        // Within two steps: half of it, so that the next step lands with the same length.
+        assert_eq!(landing(dt, 1.5e-3), 0.75e-3);
+        // Further, or already there: the step itself.
+        assert_eq!(landing(dt, 2.0e-3), dt);
+        assert_eq!(landing(dt, 0.0), dt);
     }
 }
