@@ -103,7 +103,6 @@ fn tank(closed: bool) -> Scene {
 
 /// What the steps of a run record, read after every step.
 struct Recorder {
-    n: usize,
     end_time: Real,
     p_sum: Vec<Real>,
     samples: usize,
@@ -133,8 +132,8 @@ impl Observer for Recorder {
         }
         if t > self.end_time - 0.2 {
             let f = sim.fluid();
-            for i in 0..self.n {
-                self.p_sum[f.id[i] as usize] += f.pressure[i];
+            for (id, p) in f.id.iter().zip(&f.pressure) {
+                self.p_sum[*id as usize] += p;
             }
             self.floor += -s.boundary_force.y;
             self.samples += 1;
@@ -150,7 +149,6 @@ fn run(mut scene: Scene, pressure: PressureConfig, end_time: Real, depth: Real) 
     let mut sim = Simulation::new(&scene).expect("valid scene");
     let n = sim.fluid().len();
     let mut recorder = Recorder {
-        n,
         end_time,
         p_sum: vec![0.0; n],
         samples: 0,
@@ -427,12 +425,12 @@ fn wcsph_periodic_tank() {
 /// falls, but its largest speed does not: one particle of the top layer next to a side wall
 /// still creeps after the 8 s of settling, sideways along the surface, from 2.2e-4 m/s in the
 /// second second to 3.0e-4 m/s in the tenth (a tenth of a spacing in 10 s). Run on for 30 s
-/// (a throwaway copy of this test, stepped without frames), that particle's speed peaks at 3.2e-4 m/s at 12 s and falls
-/// to 1.9e-4 m/s by 22 s, while the kinetic energy falls throughout (at the end of the tenth
-/// second to 58% of its value at 1 s, of the twenty-second to 30%): a slow rearrangement that
-/// the settling has not finished, not a growing mode. The largest speed's own criterion is
-/// therefore not asserted here, and the miss is reported (ARCHITECTURE.md, "Known
-/// limitations").
+/// (a throwaway copy of this test, stepped without frames), that particle's speed peaks at
+/// 3.2e-4 m/s at 12 s and falls to 1.9e-4 m/s by 22 s, while the kinetic energy falls
+/// throughout (at the end of the tenth second to 58% of its value at 1 s, of the twenty-second
+/// to 30%): a slow rearrangement that the settling has not finished, not a growing mode. The
+/// largest speed's own criterion is therefore not asserted here, and the miss is reported
+/// (ARCHITECTURE.md, "Known limitations").
 #[test]
 fn wcsph_closed_tank() {
     let (o, c) = wcsph_tank(true);
@@ -458,8 +456,9 @@ fn wcsph_full_closed_box() {
     assert_at_rest(&o, FULL_HEIGHT);
 }
 
-/// A step shortened to land on a frame (`Simulation::run`, as `sph run` steps) is the flow's own
-/// step: the constant-density solve removes the whole density error in it. When it counted as a
+/// A step shortened to land on a frame (`Simulation::run`, as `sph run` steps) is not a viscous
+/// one: the constant-density solve removes the same share of the density error in it as in the
+/// steps around it (the whole error here, where no viscous bound binds). When it counted as a
 /// step that a viscous bound had shortened, only part of the error already present was
 /// removed, that part fell below the tolerance, the solve stopped after its warm start (half
 /// the previous pressure) and the column fell for two steps: the periodic tank from the lattice
