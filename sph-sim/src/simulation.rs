@@ -102,6 +102,7 @@ impl Simulation {
                 flow_dt: built.initial_dt,
                 ..Clock::default()
             },
+            velocity_gradients: Default::default(),
         };
         let tracked_materials = match rheology {
             Some(_) => scene.materials.iter().map(|m| m.name.clone()).collect(),

@@ -3,6 +3,7 @@
 use sph_boundary::{BoundaryParticles, MirrorWalls};
 use sph_kernels::KernelChoice;
 use sph_kernels::math::{Aabb, Real, Vector};
+use sph_solvers::strain_rate::VelocityGradients;
 use sph_solvers::{
     FluidParticles, Neighborhood, NonPressureForce, PressureSolver, SolverError, StepContext,
     TimeStepping,
@@ -31,6 +32,12 @@ pub struct World {
     pub params: StepParameters,
     /// Time, step number and step size.
     pub clock: Clock,
+    /// The corrected velocity gradients of the current velocities, when a stage of this step
+    /// has computed them (the `strain-rate` stage); empty otherwise. The pipeline empties them
+    /// after every stage that moves the particles or changes their velocities, densities or
+    /// neighbourhoods (or declares no access), so that a solver reading them through
+    /// [`StepContext::velocity_gradients`] never reads stale ones.
+    pub velocity_gradients: VelocityGradients,
 }
 
 /// The parameters of a step that the scene fixes: no stage writes them.
@@ -102,6 +109,8 @@ impl World {
                 dt: self.clock.dt,
                 flow_dt: self.clock.flow_dt.max(self.clock.dt),
                 body_force,
+                velocity_gradients: (!self.velocity_gradients.is_empty())
+                    .then_some(&self.velocity_gradients),
             },
         }
     }

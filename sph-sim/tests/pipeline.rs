@@ -424,3 +424,80 @@ fn a_stage_error_names_the_stage_the_step_and_the_time_once() {
         .to_string();
     assert_eq!(cause, "out of paint");
 }
+
+/// A force of user code that records whether the step's velocity gradients reach it.
+struct SeesGradients(std::sync::Arc<std::sync::Mutex<Vec<bool>>>);
+
+impl sph_solvers::NonPressureForce for SeesGradients {
+    fn name(&self) -> &'static str {
+        "sees-gradients"
+    }
+    fn reads(&self) -> Vec<&str> {
+        Vec::new()
+    }
+    fn add_acceleration(
+        &mut self,
+        fluid: &mut sph_solvers::FluidParticles,
+        ctx: &sph_solvers::StepContext,
+    ) -> Result<sph_solvers::ForceReport, sph_solvers::SolverError> {
+        let fresh = ctx
+            .velocity_gradients
+            .and_then(|g| g.get(sph_solvers::WallFriction::NoSlip, fluid.len()))
+            .is_some();
+        self.0.lock().expect("not poisoned").push(fresh);
+        Ok(sph_solvers::ForceReport::default())
+    }
+    fn max_time_step(
+        &self,
+        _: &sph_solvers::FluidParticles,
+        _: sph_sim::Real,
+    ) -> Option<sph_sim::Real> {
+        None
+    }
+}
+
+/// The `strain-rate` stage's velocity gradients reach the forces of the same step (the stress
+/// viscosity reads them instead of summing them again), and are dropped by the first stage
+/// after it that changes the velocities, so that no force reads stale ones; a step ends
+/// without them. A Newtonian scene has no strain-rate stage and no gradients.
+#[test]
+fn the_strain_rate_stage_s_gradients_reach_the_forces_until_the_velocities_change() {
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let take = || std::mem::take(&mut *seen.lock().expect("not poisoned"));
+    let mut sim = Simulation::new(&scene(
+        Material::non_newtonian("paint", 1000.0, cross()),
+        PressureConfig::dfsph(),
+        "walls",
+        0.25,
+    ))
+    .expect("valid");
+    sim.add_force(SeesGradients(seen.clone()));
+    sim.step().expect("step");
+    assert_eq!(take(), [true]);
+    assert!(sim.world().velocity_gradients.is_empty());
+    // A stage between the rheology and the forces that declares a write of the velocities.
+    sim.pipeline_mut()
+        .insert_after(
+            Rheology::NAME,
+            Declared::boxed("stir", &[], &[Field::Velocity]),
+        )
+        .expect("checked");
+    sim.step().expect("step");
+    assert_eq!(take(), [false]);
+    // One that declares nothing may have written anything.
+    sim.pipeline_mut()
+        .replace("stir", Declared::undeclared("stir"))
+        .expect("unchecked");
+    sim.step().expect("step");
+    assert_eq!(take(), [false]);
+    // One that writes only the viscosity leaves them.
+    sim.pipeline_mut()
+        .replace("stir", Declared::boxed("thicken", &[], &[Field::Viscosity]))
+        .expect("checked");
+    sim.step().expect("step");
+    assert_eq!(take(), [true]);
+    let mut water = water_in_a_tank();
+    water.add_force(SeesGradients(seen.clone()));
+    water.step().expect("step");
+    assert_eq!(take(), [false]);
+}

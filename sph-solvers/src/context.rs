@@ -4,6 +4,7 @@ use sph_boundary::BoundaryParticles;
 use sph_kernels::math::{Real, Vector};
 
 use crate::Neighborhood;
+use crate::strain_rate::VelocityGradients;
 
 /// One neighbour of a fluid particle `i`, as the pair loops [`StepContext::fluid_pairs`],
 /// [`StepContext::ghost_pairs`] and [`StepContext::boundary_pairs`] hand it over.
@@ -45,6 +46,10 @@ pub struct StepContext<'a> {
     pub flow_dt: Real,
     /// Body force per unit mass acting in the step (gravity, m/s^2).
     pub body_force: Vector,
+    /// The corrected velocity gradients of the current velocities, where an earlier part of
+    /// the step computed them (the `strain-rate` stage of a scene with shear-dependent
+    /// viscosity); `None` otherwise, and a solver that needs them computes its own.
+    pub velocity_gradients: Option<&'a VelocityGradients>,
 }
 
 impl<'a> StepContext<'a> {

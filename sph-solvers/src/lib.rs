@@ -38,6 +38,7 @@
 //!     dt: 1e-3,
 //!     flow_dt: 1e-3,
 //!     body_force: vector(0.0, -9.81, 0.0),
+//!     velocity_gradients: None,
 //! };
 //! compute_density(&mut fluid, &ctx);
 //! assert!(fluid.density.iter().all(|&rho| rho > 0.0));

@@ -117,6 +117,83 @@ pub fn compute_shear_rates(
         });
 }
 
+/// The corrected velocity gradients of every fluid particle at one set of velocities, with the
+/// corrections they applied ([`corrected_velocity_gradient`]), kept so that a step computes
+/// them once: the `strain-rate` stage fills them for the shear rates, and
+/// [`crate::StressViscosity`] reads them through [`StepContext::velocity_gradients`] instead
+/// of summing them again. Empty until [`Self::compute`]; [`Self::clear`] marks them stale.
+#[derive(Debug, Clone, Default)]
+pub struct VelocityGradients {
+    /// The wall condition they were computed with (`None`: empty).
+    wall: Option<WallFriction>,
+    /// `G_i = J_i^T`, the transpose of [`velocity_gradient`]'s `J_i`:
+    /// `G_i[a][b] = d v_a / d x_b`.
+    gradient: Vec<Matrix>,
+    /// `L_i^-1`, or the identity where `L_i` is singular.
+    correction: Vec<Matrix>,
+}
+
+impl VelocityGradients {
+    /// Computes the gradients of every fluid particle of `fluid` with wall friction `wall`.
+    /// Parallel; each value depends only on its own particle's sums, so the result does not
+    /// depend on the thread count.
+    pub fn compute(&mut self, fluid: &FluidParticles, ctx: &StepContext, wall: WallFriction) {
+        let n = fluid.len();
+        self.gradient.resize(n, Matrix::ZERO);
+        self.correction.resize(n, Matrix::ZERO);
+        self.gradient
+            .par_chunks_mut(CHUNK)
+            .zip(self.correction.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(chunk, (gs, bs))| {
+                for (k, (g, b)) in gs.iter_mut().zip(bs).enumerate() {
+                    let (j, correction) =
+                        corrected_velocity_gradient(fluid, ctx, wall, chunk * CHUNK + k);
+                    (*g, *b) = (j.transpose(), correction);
+                }
+            });
+        self.wall = Some(wall);
+    }
+
+    /// Marks the gradients stale (empty); their storage is kept for the next
+    /// [`Self::compute`].
+    pub fn clear(&mut self) {
+        self.wall = None;
+    }
+
+    /// Whether no gradients are held.
+    pub fn is_empty(&self) -> bool {
+        self.wall.is_none()
+    }
+
+    /// `(G_i, L_i^-1)` of every particle (`G_i[a][b] = d v_a / d x_b`, the transpose of
+    /// [`velocity_gradient`]), if they were computed for `particles` particles with wall
+    /// friction `wall`.
+    pub fn get(&self, wall: WallFriction, particles: usize) -> Option<(&[Matrix], &[Matrix])> {
+        (self.wall == Some(wall) && self.gradient.len() == particles)
+            .then_some((&self.gradient[..], &self.correction[..]))
+    }
+
+    /// `(G_i, L_i^-1)` of every particle as last computed (empty slices before the first
+    /// [`Self::compute`]).
+    pub(crate) fn arrays(&self) -> (&[Matrix], &[Matrix]) {
+        (&self.gradient, &self.correction)
+    }
+
+    /// Fills `out[i]` with the shear rate of particle `i` (1/s), the same values as
+    /// [`compute_shear_rates`] (`D = G + G^T` is the same sum as `J + J^T`). Nothing is
+    /// written while the gradients are empty.
+    pub fn shear_rates(&self, out: &mut [Real]) {
+        if self.is_empty() {
+            return;
+        }
+        out.par_iter_mut()
+            .zip(self.gradient.par_iter())
+            .with_min_len(CHUNK)
+            .for_each(|(rate, g)| *rate = shear_rate_of(g));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

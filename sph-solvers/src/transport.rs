@@ -113,6 +113,7 @@ mod tests {
             dt: 1e-3,
             flow_dt: 1e-3,
             body_force: Vector::ZERO,
+            velocity_gradients: None,
         };
         crate::compute_density(&mut fluid, &ctx);
         let before = fluid.position.clone();

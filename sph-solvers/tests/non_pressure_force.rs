@@ -105,6 +105,7 @@ fn context<'a>(neighborhood: &'a Neighborhood, boundary: &'a BoundaryParticles) 
         dt: 1e-3,
         flow_dt: 1e-3,
         body_force: GRAVITY,
+        velocity_gradients: None,
     }
 }
 
@@ -290,4 +291,49 @@ fn the_viscosity_methods_read_only_the_fields_they_declare() {
             );
         }
     }
+}
+
+/// The stress viscosity reads the velocity gradients a step has already computed
+/// (`StepContext::velocity_gradients`) instead of summing them again, with the same result to
+/// the bit; gradients of other velocities, or of another wall condition, are not taken for
+/// this step's.
+#[test]
+fn the_stress_viscosity_takes_the_step_s_velocity_gradients() {
+    use sph_solvers::StressViscosity;
+    use sph_solvers::strain_rate::VelocityGradients;
+    let (mut fluid, neighborhood) = sheared_block();
+    let boundary = BoundaryParticles::default();
+    let accelerations = |fluid: &mut FluidParticles, gradients: Option<&VelocityGradients>| {
+        let ctx = StepContext {
+            velocity_gradients: gradients,
+            ..context(&neighborhood, &boundary)
+        };
+        let mut force: Box<dyn NonPressureForce> =
+            Box::new(StressViscosity::new(WallFriction::NoSlip));
+        apply_non_pressure_forces(std::slice::from_mut(&mut force), fluid, &ctx).expect("force");
+        fluid.acceleration.clone()
+    };
+    let summed = accelerations(&mut fluid, None);
+    let mut gradients = VelocityGradients::default();
+    let ctx = context(&neighborhood, &boundary);
+    gradients.compute(&fluid, &ctx, WallFriction::NoSlip);
+    assert_eq!(accelerations(&mut fluid, Some(&gradients)), summed);
+    // Gradients of velocities half as large, for each condition.
+    let halved = |gradients: &mut VelocityGradients, fluid: &mut FluidParticles, wall| {
+        let velocity = fluid.velocity.clone();
+        fluid.velocity.iter_mut().for_each(|v| *v *= 0.5);
+        gradients.compute(fluid, &ctx, wall);
+        fluid.velocity = velocity;
+    };
+    // With this force's condition they are read, and the viscous force changes.
+    halved(&mut gradients, &mut fluid, WallFriction::NoSlip);
+    assert_ne!(accelerations(&mut fluid, Some(&gradients)), summed);
+    // Computed with the slip condition, they are not this force's.
+    halved(&mut gradients, &mut fluid, WallFriction::Slip);
+    assert_eq!(accelerations(&mut fluid, Some(&gradients)), summed);
+    // Cleared: not read.
+    halved(&mut gradients, &mut fluid, WallFriction::NoSlip);
+    gradients.clear();
+    assert!(gradients.is_empty());
+    assert_eq!(accelerations(&mut fluid, Some(&gradients)), summed);
 }

@@ -58,6 +58,7 @@ fn fluid_pairs_carry_the_minimum_image_separation() {
         dt: 1e-3,
         flow_dt: 1e-3,
         body_force: Vector::ZERO,
+        velocity_gradients: None,
     };
     let length = max - min;
     let (mut pairs, mut across) = (0, 0);

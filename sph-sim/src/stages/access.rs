@@ -35,6 +35,9 @@ pub enum Field {
     KernelCache,
     /// The step size `world.clock.dt` and `world.clock.flow_dt`.
     TimeStep,
+    /// The corrected velocity gradients of the current velocities (`world.velocity_gradients`),
+    /// which the pipeline empties after any stage that changes what they are computed from.
+    VelocityGradient,
     /// A named per-particle field of `fluid.scalars`, such as `shear_rate`.
     Scalar(&'static str),
 }
@@ -71,6 +74,7 @@ impl Field {
             Field::NeighborLists => "neighbor_lists",
             Field::KernelCache => "kernel_cache",
             Field::TimeStep => "dt",
+            Field::VelocityGradient => "velocity_gradient",
             Field::Scalar(name) => name,
         }
     }
@@ -101,6 +105,23 @@ impl Access {
             reads: reads.to_vec(),
             writes: writes.to_vec(),
         }
+    }
+
+    /// Whether the stage writes a field that the velocity gradients are computed from (the
+    /// positions, velocities, densities or masses, or the neighbourhood), so that gradients
+    /// computed before it are stale after it.
+    pub fn changes_velocity_gradient(&self) -> bool {
+        self.writes.iter().any(|f| {
+            matches!(
+                f,
+                Field::Position
+                    | Field::Velocity
+                    | Field::Density
+                    | Field::Mass
+                    | Field::NeighborLists
+                    | Field::KernelCache
+            )
+        })
     }
 }
 

@@ -190,6 +190,15 @@ impl Pipeline {
             stage
                 .run(world, stats)
                 .map_err(|e| at_step(e, stage.name(), world))?;
+            // Gradients of velocities that this stage may have changed are not kept; a stage
+            // that declares nothing may have changed anything.
+            if !world.velocity_gradients.is_empty()
+                && stage
+                    .access()
+                    .is_none_or(|access| access.changes_velocity_gradient())
+            {
+                world.velocity_gradients.clear();
+            }
             stats
                 .stage_seconds
                 .push((stage.name(), start.elapsed().as_secs_f64()));

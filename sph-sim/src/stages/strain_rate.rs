@@ -38,20 +38,22 @@ impl Stage for StrainRate {
                 Field::NeighborLists,
                 Field::KernelCache,
             ],
-            &[Field::Scalar(Self::FIELD)],
+            &[Field::Scalar(Self::FIELD), Field::VelocityGradient],
         ))
     }
 
     fn run(&mut self, world: &mut World, _stats: &mut StepStats) -> Result<(), SimError> {
         let mut rates = std::mem::take(world.fluid.scalar_mut_or_insert(Self::FIELD, 0.0));
         rates.resize(world.fluid.len(), 0.0);
-        let parts = world.parts();
-        sph_solvers::strain_rate::compute_shear_rates(
-            parts.fluid,
-            &parts.ctx,
-            self.wall,
-            &mut rates,
-        );
+        // Kept in the world for the rest of the step: the stress viscosity reads them instead
+        // of summing them again.
+        let mut gradients = std::mem::take(&mut world.velocity_gradients);
+        {
+            let parts = world.parts();
+            gradients.compute(parts.fluid, &parts.ctx, self.wall);
+        }
+        gradients.shear_rates(&mut rates);
+        world.velocity_gradients = gradients;
         *world.fluid.scalar_mut_or_insert(Self::FIELD, 0.0) = rates;
         Ok(())
     }

@@ -6,7 +6,7 @@ use sph_kernels::math::{Matrix, Real, Vector};
 
 use super::{DiagonalBound, WallFriction};
 use crate::parallel::CHUNK;
-use crate::strain_rate::{MIN_CORRECTION_DETERMINANT, corrected_velocity_gradient};
+use crate::strain_rate::{MIN_CORRECTION_DETERMINANT, VelocityGradients};
 use crate::{FluidParticles, ForceReport, NonPressureForce, SolverError, StepContext};
 
 /// Explicit viscosity as the divergence of the viscous stress:
@@ -71,10 +71,9 @@ pub struct StressViscosity {
     /// The largest viscosity any particle can reach (m^2/s), as for
     /// [`super::ExplicitViscosity::viscosity_ceiling`].
     pub viscosity_ceiling: Option<Real>,
-    /// Per particle of the last call: the corrected velocity gradient `G_i[a][b] = d v_a / d x_b`.
-    gradient: Vec<Matrix>,
-    /// Per particle of the last call: the correction `B_i`.
-    correction: Vec<Matrix>,
+    /// The corrected velocity gradients `G_i` and corrections `B_i` of the last call that
+    /// summed them itself (no earlier stage of its step had).
+    gradients: VelocityGradients,
     /// Per particle of the last call: `P_i = tau_i B_i`.
     product: Vec<Matrix>,
     /// Largest diagonal of the last call, with unit viscosity too.
@@ -108,8 +107,7 @@ impl StressViscosity {
             eta_factor: 0.01,
             cfl: 0.8,
             viscosity_ceiling: None,
-            gradient: Vec::new(),
-            correction: Vec::new(),
+            gradients: VelocityGradients::default(),
             product: Vec::new(),
             bound: DiagonalBound::default(),
         }
@@ -219,25 +217,23 @@ impl NonPressureForce for StressViscosity {
             return Ok(ForceReport::default());
         }
         let wall = self.wall;
-        self.gradient.resize(n, Matrix::ZERO);
-        self.correction.resize(n, Matrix::ZERO);
+        // The gradients of this step's velocities, where the strain-rate stage has already
+        // summed them with the same wall condition (the same values as summing them here).
+        let (grad_v, corr) = match ctx.velocity_gradients.and_then(|g| g.get(wall, n)) {
+            Some(arrays) => arrays,
+            None => {
+                self.gradients.compute(fluid, ctx, wall);
+                self.gradients.arrays()
+            }
+        };
         self.product.resize(n, Matrix::ZERO);
         {
-            let fluid: &FluidParticles = fluid;
-            self.gradient
-                .par_chunks_mut(CHUNK)
-                .zip(self.correction.par_chunks_mut(CHUNK))
-                .zip(self.product.par_chunks_mut(CHUNK))
+            let (rho, nu) = (&fluid.density, &fluid.viscosity);
+            self.product
+                .par_iter_mut()
+                .with_min_len(CHUNK)
                 .enumerate()
-                .for_each(|(chunk, ((gs, bs), ps))| {
-                    for (k, ((g, b), p)) in gs.iter_mut().zip(bs).zip(ps).enumerate() {
-                        let i = chunk * CHUNK + k;
-                        let (j, correction) = corrected_velocity_gradient(fluid, ctx, wall, i);
-                        *g = j.transpose();
-                        *b = correction;
-                        *p = stress(fluid.density[i] * fluid.viscosity[i], g) * correction;
-                    }
-                });
+                .for_each(|(i, p)| *p = stress(rho[i] * nu[i], &grad_v[i]) * corr[i]);
         }
         let geometric = self.viscosity_ceiling.is_some();
         let nb = ctx.neighborhood;
@@ -255,7 +251,7 @@ impl NonPressureForce for StressViscosity {
         let (xb, vol) = (&ctx.boundary.position, &ctx.boundary.volume);
         let v = &fluid.velocity;
         let beta = self.stabilization;
-        let (grad_v, corr, prod) = (&self.gradient, &self.correction, &self.product);
+        let prod = &self.product;
         let diagonals: Vec<(Real, Real)> = fluid
             .acceleration
             .par_chunks_mut(CHUNK)
