@@ -78,6 +78,13 @@ impl Periodicity {
         self.periodic[axis]
     }
 
+    /// `1 / L` along each axis (zero on non-periodic axes), the factor
+    /// [`Self::minimum_image`] scales a separation by.
+    #[inline(always)]
+    pub fn inv_length(&self) -> Vector {
+        self.inv_length
+    }
+
     /// Flags of the periodic axes.
     pub fn axes(&self) -> [bool; 3] {
         self.periodic

@@ -265,11 +265,34 @@ impl CompactHashGrid {
                     *d = dx * dx + dy * dy + dz * dz;
                 }
             } else if self.periodicity.is_periodic() {
-                for k in 0..m {
-                    let d = self
-                        .periodicity
-                        .separation(x, Vector::new(bx[k], by[k], bz[k]));
-                    d2[k] = d.length_squared();
+                // The minimum image per candidate, by the arithmetic of
+                // `Periodicity::minimum_image` written out per axis so that the loop has no
+                // branch: within one and a half periods (always, for wrapped positions) the
+                // image offset is -1, 0 or 1 period by two comparisons. A block with a farther
+                // candidate takes the general form instead.
+                let (length, inv) = (self.periodicity.length(), self.periodicity.inv_length());
+                let near = |s: Real| {
+                    (if s >= 0.5 { 1.0 } else { 0.0 }) - (if s <= -0.5 { 1.0 } else { 0.0 })
+                };
+                let mut far = false;
+                for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
+                    let (dx, dy, dz) = (x.x - px, x.y - py, x.z - pz);
+                    let (sx, sy, sz) = (dx * inv.x, dy * inv.y, dz * inv.z);
+                    far |= sx.abs().max(sy.abs()).max(sz.abs()) >= 1.5;
+                    let (dx, dy, dz) = (
+                        dx - length.x * near(sx),
+                        dy - length.y * near(sy),
+                        dz - length.z * near(sz),
+                    );
+                    *d = dx * dx + dy * dy + dz * dz;
+                }
+                if far {
+                    for k in 0..m {
+                        let d = self
+                            .periodicity
+                            .separation(x, Vector::new(bx[k], by[k], bz[k]));
+                        d2[k] = d.length_squared();
+                    }
                 }
             } else {
                 for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
