@@ -4,7 +4,7 @@
 use sph_kernels::math::{Real, Vector};
 
 use super::CompactHashGrid;
-use super::cells::floor_i64;
+use super::cells::{AXIS_CAP, AxisMap, floor_i64};
 use super::stencil::{AxisList, StencilCache};
 use crate::morton::morton_encode;
 
@@ -12,6 +12,17 @@ use crate::morton::morton_encode;
 pub(super) struct Search {
     pub(super) radius: Real,
     pub(super) r2: Real,
+}
+
+/// One point's cell lists and their periodic images, for
+/// [`gather_lists`](CompactHashGrid::gather_lists).
+struct General<'a> {
+    search: &'a Search,
+    x: Vector,
+    skip: u32,
+    lists: &'a [AxisList; 3],
+    images: &'a [[Real; AXIS_CAP]; 3],
+    reach2: Real,
 }
 
 /// Candidates per block of the distance scan.
@@ -91,19 +102,10 @@ impl CompactHashGrid {
         // The periodic image of each stencil cell, as the offset `L k` that the minimum image
         // subtracts from the separation of the cell's candidates (see `scan`).
         let mut images = [[0.0 as Real; 3]; 3];
-        if self.periodicity.is_periodic() {
-            let length = self.periodicity.length();
-            for a in 0..3 {
-                let ax = &self.axes[a];
-                if !ax.periodic {
-                    continue;
-                }
-                for d in 0..3 {
-                    let cell = (cache.centre[a] + d as i64 - 1).rem_euclid(ax.cells);
-                    let mid = ax.origin + (cell as Real + 0.5) * ax.width;
-                    let k = floor_i64((x[a] - mid) / length[a] + 0.5);
-                    images[a][d] = length[a] * k as Real;
-                }
+        for (a, ax, length) in self.periodic_axes() {
+            for d in 0..3 {
+                let cell = (cache.centre[a] + d as i64 - 1).rem_euclid(ax.cells);
+                images[a][d] = self.cell_image(a, x[a], cell, length);
             }
         }
         for dz in 0..3 {
@@ -149,6 +151,30 @@ impl CompactHashGrid {
         }
     }
 
+    /// The periodic axes of the grid: index, cell map and period (none on a grid without
+    /// periodicity).
+    #[inline(always)]
+    fn periodic_axes(&self) -> impl Iterator<Item = (usize, &AxisMap, Real)> {
+        let length = self.periodicity.length();
+        let any = self.periodicity.is_periodic();
+        self.axes
+            .iter()
+            .enumerate()
+            .filter(move |(_, ax)| any && ax.periodic)
+            .map(move |(a, ax)| (a, ax, length[a]))
+    }
+
+    /// The offset `L k` of the periodic image nearest to `x` of the (wrapped) cell `cell` on
+    /// periodic axis `a` of period `length`: `k` rounds the separation of `x` from the cell's
+    /// centre in periods.
+    #[inline(always)]
+    fn cell_image(&self, a: usize, x: Real, cell: i64, length: Real) -> Real {
+        let ax = &self.axes[a];
+        let mid = ax.origin + (cell as Real + 0.5) * ax.width;
+        let k = floor_i64((x - mid) / length + 0.5);
+        length * k as Real
+    }
+
     /// [`scan`](Self::scan) of `a..b`, excluding `skip` only if the range holds the home cell.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
@@ -165,15 +191,16 @@ impl CompactHashGrid {
         out: &mut Vec<u32>,
     ) {
         if home {
-            self.scan::<true>(x, Some(image), a as usize, b as usize, r2, skip, d2, out);
+            self.scan::<true, false, false, false>(x, image, a, b, r2, skip, d2, out);
         } else {
-            self.scan::<false>(x, Some(image), a as usize, b as usize, r2, skip, d2, out);
+            self.scan::<false, false, false, false>(x, image, a, b, r2, skip, d2, out);
         }
     }
 
     /// The general case of [`gather`](Self::gather): wider ranges (rounding next to faces), a
-    /// stencil centre other than the home cell, periodic axes of fewer than 3 cells.
-    #[allow(clippy::too_many_arguments)]
+    /// stencil centre other than the home cell, periodic axes of fewer than 3 cells, particles
+    /// outside the periodic box.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     #[inline(never)]
     fn gather_general(
         &self,
@@ -185,31 +212,84 @@ impl CompactHashGrid {
         w: &mut Worker,
         out: &mut Vec<u32>,
     ) {
-        let Worker { cache, d2 } = w;
         let mut lists = [AxisList::new(), AxisList::new(), AxisList::new()];
-        let mut reach: Real = 0.0;
+        let mut reaches = [0.0 as Real; 3];
         for a in 0..3 {
-            let r = self.axis_list(
+            reaches[a] = self.axis_list(
                 a,
                 x[a],
                 t[a],
                 home[a],
-                cache.centre[a],
+                w.cache.centre[a],
                 search.radius,
                 &mut lists[a],
             );
-            reach = reach.max(r);
         }
-        let reach2 = reach * reach;
-        let [lx, ly, lz] = &lists;
+        // Per periodic axis, either the periodic image of each listed cell (the offset `L k`
+        // of the fast path, exact for every hit while `2 reach + width < L`: a hit's image is
+        // then the one nearest the cell's centre) or, on an axis too short for that ("thin") or
+        // for particles outside the box, the minimum image per candidate.
+        let mut thin = [false; 3];
+        let mut images = [[0.0 as Real; AXIS_CAP]; 3];
+        for (a, ax, length) in self.periodic_axes() {
+            thin[a] = !self.wrapped || 2.0 * reaches[a] + ax.width >= length;
+            if thin[a] {
+                continue;
+            }
+            let list = &lists[a];
+            for i in 0..list.len {
+                images[a][i] = self.cell_image(a, x[a], list.rel[i] as i64, length);
+            }
+        }
+        let reach = reaches[0].max(reaches[1]).max(reaches[2]);
+        let g = General {
+            search,
+            x,
+            skip,
+            lists: &lists,
+            images: &images,
+            reach2: reach * reach,
+        };
+        match thin {
+            [false, false, false] => self.gather_lists::<false, false, false>(&g, w, out),
+            [true, false, false] => self.gather_lists::<true, false, false>(&g, w, out),
+            [false, true, false] => self.gather_lists::<false, true, false>(&g, w, out),
+            [true, true, false] => self.gather_lists::<true, true, false>(&g, w, out),
+            [false, false, true] => self.gather_lists::<false, false, true>(&g, w, out),
+            [true, false, true] => self.gather_lists::<true, false, true>(&g, w, out),
+            [false, true, true] => self.gather_lists::<false, true, true>(&g, w, out),
+            [true, true, true] => self.gather_lists::<true, true, true>(&g, w, out),
+        }
+    }
+
+    /// The cells of [`gather_general`](Self::gather_general)'s lists, with the minimum image
+    /// per candidate on the thin axes `TX`, `TY`, `TZ`.
+    ///
+    /// Consecutive cells of one image whose particle ranges are contiguous in cell order (the
+    /// x pairs and the aligned 2 x 2 x 2 blocks of the Morton order) are scanned as one range:
+    /// the hits come out in the same order, with one scan's overhead instead of several.
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn gather_lists<const TX: bool, const TY: bool, const TZ: bool>(
+        &self,
+        g: &General,
+        w: &mut Worker,
+        out: &mut Vec<u32>,
+    ) {
+        let Worker { cache, d2 } = w;
+        let [lx, ly, lz] = g.lists;
+        let [ix_img, iy_img, iz_img] = g.images;
+        let r2 = g.search.r2;
+        let (mut ra, mut rb) = (0u32, 0u32);
+        let mut pending = Vector::ZERO;
         for iz in 0..lz.len {
             for iy in 0..ly.len {
                 let g_zy = lz.gap2[iz] + ly.gap2[iy];
-                if g_zy >= reach2 {
+                if g_zy >= g.reach2 {
                     continue;
                 }
                 for ix in 0..lx.len {
-                    if g_zy + lx.gap2[ix] >= reach2 {
+                    if g_zy + lx.gap2[ix] >= g.reach2 {
                         continue;
                     }
                     let (dx, dy, dz) = (lx.digit[ix], ly.digit[iy], lz.digit[iz]);
@@ -218,9 +298,23 @@ impl CompactHashGrid {
                     } else {
                         self.cell_range(morton_encode(lx.rel[ix], ly.rel[iy], lz.rel[iz]))
                     };
-                    self.scan::<true>(x, None, a as usize, b as usize, search.r2, skip, d2, out);
+                    if a == b {
+                        continue;
+                    }
+                    let image = Vector::new(ix_img[ix], iy_img[iy], iz_img[iz]);
+                    if a == rb && ra != rb && image == pending {
+                        rb = b;
+                        continue;
+                    }
+                    if ra != rb {
+                        self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, r2, g.skip, d2, out);
+                    }
+                    (ra, rb, pending) = (a, b, image);
                 }
             }
+        }
+        if ra != rb {
+            self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, r2, g.skip, d2, out);
         }
     }
 
@@ -233,20 +327,21 @@ impl CompactHashGrid {
     /// extracted from a bit mask, which costs per hit rather than per candidate and has no
     /// unpredictable branch.
     ///
-    /// On a periodic grid, `image` is the offset `L k` of the candidates' periodic image when
-    /// the caller knows it for the whole range (one stencil cell, [`gather`](Self::gather)'s
-    /// fast path): the separation is then `(x - p) - L k`, the minimum image's own expression
-    /// with its `k`, for every candidate within the radius. Any candidate for which `k` is
-    /// not the minimum image lies beyond a third of a period (at least one cell of three or
-    /// more) and is not a hit under either. `None`: the minimum image per candidate.
+    /// On a periodic grid, `image` is the offset `L k` of the candidates' periodic image on the
+    /// axes where the caller knows it for the whole range (one cell, or cells of one image):
+    /// the separation is then `(x - p) - L k`, the minimum image's own expression with its
+    /// `k`, for every candidate within the radius. Any candidate for which `k` is not the
+    /// minimum image lies at least half a period minus half a cell away, beyond the radius,
+    /// and is not a hit under either. On the thin axes `TX`, `TY`, `TZ` (whose `image` is
+    /// zero) the minimum image is taken per candidate instead.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn scan<const SKIP: bool>(
+    fn scan<const SKIP: bool, const TX: bool, const TY: bool, const TZ: bool>(
         &self,
         x: Vector,
-        image: Option<Vector>,
-        a: usize,
-        b: usize,
+        image: Vector,
+        a: u32,
+        b: u32,
         r2: Real,
         skip: u32,
         d2: &mut [Real; SCAN_BLOCK],
@@ -254,18 +349,14 @@ impl CompactHashGrid {
     ) {
         const BLOCK: usize = SCAN_BLOCK;
         let [sx, sy, sz] = &self.spos;
+        let (a, b) = (a as usize, b as usize);
+        let (ix, iy, iz) = (image.x, image.y, image.z);
         let mut k0 = a;
         while k0 < b {
             let m = (b - k0).min(BLOCK);
             let (bx, by, bz) = (&sx[k0..k0 + m], &sy[k0..k0 + m], &sz[k0..k0 + m]);
-            if let (true, Some(image)) = (self.periodicity.is_periodic(), image) {
-                let (ix, iy, iz) = (image.x, image.y, image.z);
-                for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
-                    let (dx, dy, dz) = ((x.x - px) - ix, (x.y - py) - iy, (x.z - pz) - iz);
-                    *d = dx * dx + dy * dy + dz * dz;
-                }
-            } else if self.periodicity.is_periodic() {
-                // The minimum image per candidate, by the arithmetic of
+            if TX || TY || TZ {
+                // The minimum image per candidate on the thin axes, by the arithmetic of
                 // `Periodicity::minimum_image` written out per axis so that the loop has no
                 // branch: within one and a half periods (always, for wrapped positions) the
                 // image offset is -1, 0 or 1 period by two comparisons. A block with a farther
@@ -276,14 +367,23 @@ impl CompactHashGrid {
                 };
                 let mut far = false;
                 for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
-                    let (dx, dy, dz) = (x.x - px, x.y - py, x.z - pz);
-                    let (sx, sy, sz) = (dx * inv.x, dy * inv.y, dz * inv.z);
-                    far |= sx.abs().max(sy.abs()).max(sz.abs()) >= 1.5;
-                    let (dx, dy, dz) = (
-                        dx - length.x * near(sx),
-                        dy - length.y * near(sy),
-                        dz - length.z * near(sz),
-                    );
+                    let (mut dx, mut dy, mut dz) =
+                        ((x.x - px) - ix, (x.y - py) - iy, (x.z - pz) - iz);
+                    if TX {
+                        let s = dx * inv.x;
+                        far |= s.abs() >= 1.5;
+                        dx -= length.x * near(s);
+                    }
+                    if TY {
+                        let s = dy * inv.y;
+                        far |= s.abs() >= 1.5;
+                        dy -= length.y * near(s);
+                    }
+                    if TZ {
+                        let s = dz * inv.z;
+                        far |= s.abs() >= 1.5;
+                        dz -= length.z * near(s);
+                    }
                     *d = dx * dx + dy * dy + dz * dz;
                 }
                 if far {
@@ -293,6 +393,11 @@ impl CompactHashGrid {
                             .separation(x, Vector::new(bx[k], by[k], bz[k]));
                         d2[k] = d.length_squared();
                     }
+                }
+            } else if self.periodicity.is_periodic() {
+                for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
+                    let (dx, dy, dz) = ((x.x - px) - ix, (x.y - py) - iy, (x.z - pz) - iz);
+                    *d = dx * dx + dy * dy + dz * dz;
                 }
             } else {
                 for (((d, &px), &py), &pz) in d2.iter_mut().zip(bx).zip(by).zip(bz) {
