@@ -17,7 +17,7 @@ pub(super) struct Search {
 /// One point's cell lists and their periodic images, for
 /// [`gather_lists`](CompactHashGrid::gather_lists).
 struct General<'a> {
-    search: &'a Search,
+    r2: Real,
     x: Vector,
     skip: u32,
     lists: &'a [AxisList; 3],
@@ -243,7 +243,7 @@ impl CompactHashGrid {
         }
         let reach = reaches[0].max(reaches[1]).max(reaches[2]);
         let g = General {
-            search,
+            r2: search.r2,
             x,
             skip,
             lists: &lists,
@@ -279,7 +279,6 @@ impl CompactHashGrid {
         let Worker { cache, d2 } = w;
         let [lx, ly, lz] = g.lists;
         let [ix_img, iy_img, iz_img] = g.images;
-        let r2 = g.search.r2;
         let (mut ra, mut rb) = (0u32, 0u32);
         let mut pending = Vector::ZERO;
         for iz in 0..lz.len {
@@ -307,14 +306,14 @@ impl CompactHashGrid {
                         continue;
                     }
                     if ra != rb {
-                        self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, r2, g.skip, d2, out);
+                        self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, g.r2, g.skip, d2, out);
                     }
                     (ra, rb, pending) = (a, b, image);
                 }
             }
         }
         if ra != rb {
-            self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, r2, g.skip, d2, out);
+            self.scan::<true, TX, TY, TZ>(g.x, pending, ra, rb, g.r2, g.skip, d2, out);
         }
     }
 
