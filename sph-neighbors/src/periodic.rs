@@ -142,8 +142,8 @@ impl Periodicity {
         for axis in 0..3 {
             if self.periodic[axis] {
                 let l = self.length[axis];
-                let mut x = (p[axis] - self.min[axis]).rem_euclid(l);
-                // rem_euclid may round up to exactly l for tiny negative inputs.
+                let mut x = euclidean_remainder(p[axis] - self.min[axis], l);
+                // The remainder may round up to exactly l for tiny negative inputs.
                 if x >= l {
                     x -= l;
                 }
@@ -162,6 +162,25 @@ impl Periodicity {
     }
 }
 
+/// `x.rem_euclid(l)` for `l > 0`, bit for bit, without the library's `fmod` for the offsets a
+/// step can leave a particle at: within the period, or less than one period outside it. There
+/// the remainder is `x`, `x - l` (exact: `l <= x < 2 l`) or `x + l` (the sum `rem_euclid`
+/// itself forms for a negative remainder). `fmod` is a library call on x86-64, and wrapping the
+/// particles after each step and the points the grid keys took about 2% of a periodic channel's
+/// instructions.
+#[inline(always)]
+fn euclidean_remainder(x: Real, l: Real) -> Real {
+    if (0.0..l).contains(&x) {
+        x
+    } else if x >= l && x < 2.0 * l {
+        x - l
+    } else if x < 0.0 && x > -l {
+        x + l
+    } else {
+        x.rem_euclid(l)
+    }
+}
+
 /// `s.round()`, kept out of line: the rounding intrinsic may be executed speculatively, so
 /// inlined into [`Periodicity::minimum_image`] the compiler evaluates it, a library call on
 /// x86-64's baseline, for every separation, not only the rare one of more than a period and a
@@ -175,6 +194,39 @@ fn rounded(s: Vector) -> Vector {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The remainder's fast paths are `rem_euclid`'s bits, at the edges of the period, one
+    /// period out, several periods out, at signed zeros and at non-finite inputs.
+    #[test]
+    fn euclidean_remainder_is_rem_euclid() {
+        for &l in &[0.7, 0.2, 1.0e-4, 3.0, 1.61] {
+            let mut xs = vec![0.0, -0.0, l, -l, 2.0 * l, -2.0 * l, 3.5 * l, -7.25 * l];
+            xs.extend([Real::NAN, Real::INFINITY, Real::NEG_INFINITY]);
+            // A value and its two neighbours in the floating-point order (by magnitude).
+            let around = |x: Real| {
+                let b = x.to_bits();
+                [
+                    x,
+                    Real::from_bits(b.wrapping_add(1)),
+                    Real::from_bits(b.wrapping_sub(1)),
+                ]
+            };
+            for k in -4000..=4000 {
+                xs.extend(around(k as Real * l / 997.0));
+            }
+            for edge in [l, -l, 2.0 * l, -2.0 * l, 0.0, -0.0] {
+                xs.extend(around(edge));
+            }
+            xs.push(-1.0e-300);
+            for x in xs {
+                let (got, want) = (euclidean_remainder(x, l), x.rem_euclid(l));
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "x = {x:e}, l = {l}: {got:e} against {want:e}"
+                );
+            }
+        }
+    }
 
     /// The comparisons and the out-of-line fallback both give `d - L round(d / L)`, from
     /// separations within a period to several periods away, halves included.
