@@ -200,9 +200,10 @@ mod tests {
     #[test]
     fn euclidean_remainder_is_rem_euclid() {
         for &l in &[0.7, 0.2, 1.0e-4, 3.0, 1.61] {
-            let mut xs = vec![0.0, -0.0, l, -l, 2.0 * l, -2.0 * l, 3.5 * l, -7.25 * l];
+            let mut xs = vec![3.5 * l, -7.25 * l, -1.0e-300];
             xs.extend([Real::NAN, Real::INFINITY, Real::NEG_INFINITY]);
-            // A value and its two neighbours in the floating-point order (by magnitude).
+            // A value and the two whose bits are next to its own (one step either way in
+            // magnitude; below zero's, a NaN).
             let around = |x: Real| {
                 let b = x.to_bits();
                 [
@@ -217,7 +218,6 @@ mod tests {
             for edge in [l, -l, 2.0 * l, -2.0 * l, 0.0, -0.0] {
                 xs.extend(around(edge));
             }
-            xs.push(-1.0e-300);
             for x in xs {
                 let (got, want) = (euclidean_remainder(x, l), x.rem_euclid(l));
                 assert!(
