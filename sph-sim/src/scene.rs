@@ -489,6 +489,22 @@ impl PressureConfig {
         }
     }
 
+    /// DFSPH with the default parameters but the given `density_tolerance` and
+    /// `divergence_tolerance` (the fields of [`PressureConfig::Dfsph`]).
+    pub fn dfsph_with_tolerances(density_tolerance: Real, divergence_tolerance: Real) -> Self {
+        let mut pressure = PressureConfig::dfsph();
+        if let PressureConfig::Dfsph {
+            density_tolerance: density,
+            divergence_tolerance: divergence,
+            ..
+        } = &mut pressure
+        {
+            *density = density_tolerance;
+            *divergence = divergence_tolerance;
+        }
+        pressure
+    }
+
     /// WCSPH with the given speed of sound.
     pub fn wcsph(speed_of_sound: Real) -> Self {
         PressureConfig::Wcsph {

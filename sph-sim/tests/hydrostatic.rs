@@ -10,14 +10,18 @@
 //! SPH interpolant `sum_j V_j p_j W_ij / sum_j V_j W_ij`.
 //!
 //! In every run, DFSPH and WCSPH, the residual speed is asserted below `1e-3 sqrt(g H)` in
-//! every second from 1 s on, and the kinetic energy not growing; in every run but the closed
-//! WCSPH tank (see its test) the largest speed not growing either. The tanks with a free
-//! surface start from the scene's settled particles (`settle`: 8 s before `t = 0` with the
-//! run's own solver, jittered sideways, damped, at 0.001 m^2/s): the lattice is not a rest
-//! state at a free surface, its top layer sits on the layer below and gives way once
+//! every second from 1 s on, and neither the largest speed nor the kinetic energy growing. The
+//! tanks with a free surface start from the scene's settled particles (`settle`: 16 s before
+//! `t = 0` with the run's own solver, jittered sideways, damped, at 0.001 m^2/s): the lattice
+//! is not a rest state at a free surface, its top layer sits on the layer below and gives way once
 //! perturbed, stirring a lattice-started tank at up to about 1.6e-2 m/s for seconds
-//! (ARCHITECTURE.md, "Known limitations", has the analysis and the measurements). The filled
-//! boxes have no free surface and start from the lattice.
+//! (ARCHITECTURE.md, "Known limitations", has the analysis and the measurements). With DFSPH
+//! they run the scene's own solver settings, 0.001% density and 0.01% divergence error, ten
+//! times below the defaults: at the defaults the largest speed at rest is the level at which
+//! the constant-density solve stops, a cycle that holds from second to second, and whether its
+//! last two seconds come out above its first is a matter of its phase (VALIDATION.md 1a has
+//! the figures). The filled boxes have no free surface, start from the lattice and run the
+//! solvers' defaults.
 
 use sph_kernels::{Kernel, KernelChoice, KernelVisitor};
 use sph_sim::scene::{Boundary, PressureConfig, Scene, SettleConfig};
@@ -87,8 +91,12 @@ fn tank(closed: bool) -> Scene {
         scene.settle,
         Some(SettleConfig {
             viscosity: Some(0.001),
-            ..SettleConfig::new(8.0)
+            ..SettleConfig::new(16.0)
         })
+    );
+    assert_eq!(
+        scene.pressure,
+        PressureConfig::dfsph_with_tolerances(1e-5, 1e-4)
     );
     assert_eq!(scene.kernel, KernelChoice::default());
     assert_eq!(
@@ -291,9 +299,18 @@ fn assert_pressure_floor_containment(o: &Outcome, l2: Real, sealed: bool) {
     assert_eq!(o.escaped, 0);
 }
 
+/// The built-in tank run with DFSPH for 10 s, as `sph run hydrostatic` runs it: with the
+/// scene's own solver settings, which solve ten times tighter than the defaults (see the
+/// module documentation).
+fn dfsph_tank(closed: bool) -> Outcome {
+    let scene = tank(closed);
+    let pressure = scene.pressure.clone();
+    run(scene, pressure, 10.0, DEPTH)
+}
+
 #[test]
 fn dfsph_periodic_tank() {
-    let o = run(tank(false), PressureConfig::dfsph(), 10.0, DEPTH);
+    let o = dfsph_tank(false);
     report("DFSPH periodic", &o);
     assert_dfsph_tolerances(&o, false);
     assert_at_rest(&o, DEPTH);
@@ -301,7 +318,7 @@ fn dfsph_periodic_tank() {
 
 #[test]
 fn dfsph_closed_tank() {
-    let o = run(tank(true), PressureConfig::dfsph(), 10.0, DEPTH);
+    let o = dfsph_tank(true);
     report("DFSPH closed", &o);
     assert_dfsph_tolerances(&o, false);
     assert_at_rest(&o, DEPTH);
@@ -402,7 +419,7 @@ fn assert_wcsph_tolerances(o: &Outcome, c: Real) {
 }
 
 /// The built-in tank run with WCSPH for 10 s, as `sph run hydrostatic --solver wcsph` runs it:
-/// settled for 8 s with WCSPH itself, at its acoustic step. (Started instead from the
+/// settled for 16 s with WCSPH itself, at its acoustic step. (Started instead from the
 /// arrangement DFSPH settles into, the periodic tank breathes: the column starts at the rest
 /// density, not at the compression of the state equation, and the settled density's
 /// residuals of 1e-4 become pressure waves; its vertical mode then moves at 6.9e-3 m/s in the
@@ -421,23 +438,17 @@ fn wcsph_periodic_tank() {
     assert_at_rest(&o, DEPTH);
 }
 
-/// The closed tank with WCSPH meets the residual speed in every second and its kinetic energy
-/// falls, but its largest speed does not: one particle of the top layer next to a side wall
-/// still creeps after the 8 s of settling, sideways along the surface, from 2.2e-4 m/s in the
-/// second second to 3.0e-4 m/s in the tenth (a tenth of a spacing in 10 s). Run on for 30 s
-/// (a throwaway copy of this test, stepped without frames), that particle's speed peaks at
-/// 3.2e-4 m/s at 12 s and falls to 1.9e-4 m/s by 22 s, while the kinetic energy falls
-/// throughout (at the end of the tenth second to 58% of its value at 1 s, of the twenty-second
-/// to 30%): a slow rearrangement that the settling has not finished, not a growing mode. The
-/// largest speed's own criterion is therefore not asserted here, and the miss is reported
-/// (ARCHITECTURE.md, "Known limitations").
+/// The closed tank with WCSPH. It is the one that needs the scene's 16 s of settling: settled
+/// for 8 s, one particle of its top layer next to a side wall was still creeping sideways along
+/// the surface, its speed rising from 2.2e-4 m/s in the second second to 3.0e-4 m/s in the
+/// tenth (and, followed for 30 s, peaking at 3.2e-4 m/s at 12 s) while the kinetic energy fell.
+/// Settled for 16 s it falls in every second, from 1.52e-4 to 1.07e-4 m/s.
 #[test]
 fn wcsph_closed_tank() {
     let (o, c) = wcsph_tank(true);
     report("WCSPH closed", &o);
     assert_wcsph_tolerances(&o, c);
-    assert_below_residual_speed(&o, DEPTH);
-    assert_energy_not_growing(&o);
+    assert_at_rest(&o, DEPTH);
 }
 
 /// The filled box with WCSPH: the state equation's pressure shifted so that its least value is

@@ -88,25 +88,29 @@ fn dam_break() -> Scene {
 
 /// A water column of depth `depth` at rest on a floor, periodic sideways over a 0.2 x 0.2 m
 /// footprint (an infinitely wide tank), particle radius `r`: the configuration of the
-/// hydrostatic validation (`sph-sim/tests/hydrostatic.rs`). Gravity is ramped up over 0.3 s and a
-/// settling viscosity of 0.01 m^2/s damps the start; neither changes the static solution. The
-/// floor is the bottom of a box of height `depth + 0.1` m whose side walls are left out across
-/// the periodic axes.
+/// hydrostatic validation (`sph-sim/tests/hydrostatic.rs`). The particles settle for 16 s
+/// before `t = 0` (see the description); gravity is ramped up over 0.3 s and a viscosity of
+/// 0.01 m^2/s damps the run; neither changes the static solution. DFSPH solves ten times
+/// tighter than its defaults. The floor is the bottom of a box of height `depth + 0.1` m whose
+/// side walls are left out across the periodic axes.
 pub fn hydrostatic(r: Real, depth: Real) -> Scene {
     SceneBuilder::new("hydrostatic")
         .description(
             "Hydrostatic tank (VALIDATION.md section 1), periodic sideways: pressure should \
              follow rho0 g (H - y) and the floor should carry the fluid's weight, and the fluid \
-             should stay at rest. The particles settle for 8 s before t = 0 (gravity ramped up \
-             over 0.3 s, velocities damped, nu = 0.001 m^2/s): the top layer of the lattice \
+             should stay at rest. The particles settle for 16 s before t = 0 (gravity ramped \
+             up over 0.3 s, velocities damped, nu = 0.001 m^2/s): the top layer of the lattice \
              gives way once perturbed, and the settled arrangement is the one at rest \
              (ARCHITECTURE.md, Known limitations). The run's viscosity, 0.01 m^2/s, damps what \
-             remains.",
+             remains. DFSPH solves to 0.001% density and 0.01% divergence error, ten times \
+             below the defaults, so that the solve's stopping level stays below what the \
+             rest state is asked to show (VALIDATION.md 1a).",
         )
         .settle(SettleConfig {
             viscosity: Some(0.001),
-            ..SettleConfig::new(8.0)
+            ..SettleConfig::new(16.0)
         })
+        .pressure(PressureConfig::dfsph_with_tolerances(1e-5, 1e-4))
         .particle_radius(r)
         .material(Material {
             viscosity: 0.01,
@@ -168,18 +172,7 @@ fn bench_dam_break() -> Scene {
     // The benchmark runs the configuration of the reference timings (SPlisHSPlasH: cubic
     // spline, both DFSPH solvers, 0.05% density and 0.1% divergence error), not the defaults
     // (Wendland C2, 0.01%), so that the two can be compared side by side.
-    let mut pressure = PressureConfig::dfsph();
-    if let PressureConfig::Dfsph {
-        divergence_solve,
-        density_tolerance,
-        divergence_tolerance,
-        ..
-    } = &mut pressure
-    {
-        *divergence_solve = true;
-        *density_tolerance = 0.0005;
-        *divergence_tolerance = 0.001;
-    }
+    let pressure = PressureConfig::dfsph_with_tolerances(0.0005, 0.001);
     SceneBuilder::new("bench-dam-break")
         .description(
             "Benchmark for side-by-side comparisons: r = 0.0125, a 0.8 m cube of 32^3 particles \
