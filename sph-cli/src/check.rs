@@ -20,11 +20,17 @@ pub struct CheckArgs {
 }
 
 /// Runs `sph check`: the scene is sized first and built (which samples its particles) only
-/// when it fits the memory limit.
+/// when it fits the memory limit, and built without its settling phase, which would run it.
 pub fn run(args: &CheckArgs) -> Result<()> {
     let Loaded { scene, origin } = load::scene(Some(&args.scene))?;
     let size = limits::check(&scene, &origin, &args.memory, false)?;
-    let sim = Simulation::with_origin(&scene, &origin)?;
+    // The settling phase is a run before `t = 0`: the scene is built without it and the
+    // settling is only described.
+    let unsettled = Scene {
+        settle: None,
+        ..scene.clone()
+    };
+    let sim = Simulation::with_origin(&unsettled, &origin)?;
     println!("{} ({origin}): valid", scene.name);
     if !scene.description.is_empty() {
         println!("  description  {}", scene.description);

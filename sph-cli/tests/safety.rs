@@ -279,7 +279,7 @@ fn check_shows_a_builtin_scene_without_running_it() {
     assert_mentions(
         &stdout(&out),
         &[
-            "settle       8 s before t = 0, at least 1,600 steps: damped over 0.2 s, lattice \
+            "settle       16 s before t = 0, at least 3,200 steps: damped over 0.2 s, lattice \
              jittered by 0.01 spacings, Newtonian materials at 0.001 m^2/s (sph run \
              --no-settle skips it)",
         ],
