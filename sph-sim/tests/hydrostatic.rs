@@ -13,8 +13,8 @@
 //! every second from 1 s on, and neither the largest speed nor the kinetic energy growing. The
 //! tanks with a free surface start from the scene's settled particles (`settle`: 16 s before
 //! `t = 0` with the run's own solver, jittered sideways, damped, at 0.001 m^2/s): the lattice
-//! is not a rest state at a free surface, its top layer sits on the layer below and gives way once
-//! perturbed, stirring a lattice-started tank at up to about 1.6e-2 m/s for seconds
+//! is not a rest state at a free surface, its top layer sits on the layer below and gives way
+//! once perturbed, stirring a lattice-started tank at up to about 1.6e-2 m/s for seconds
 //! (ARCHITECTURE.md, "Known limitations", has the analysis and the measurements). With DFSPH
 //! they run the scene's own solver settings, 0.001% density and 0.01% divergence error, ten
 //! times below the defaults: at the defaults the largest speed at rest is the level at which
