@@ -46,7 +46,7 @@ impl SceneBuilder {
                 description: String::new(),
                 particle_radius: 0.0125,
                 kernel: KernelChoice::WendlandC2,
-                support_ratio: 2.0,
+                support_ratio: crate::scene::DEFAULT_SUPPORT_RATIO,
                 gravity: [0.0, -9.81, 0.0],
                 gravity_ramp: 0.0,
                 periodic: None,

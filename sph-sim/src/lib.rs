@@ -70,6 +70,7 @@ mod simulation;
 pub mod sizing;
 pub mod stages;
 mod stats;
+pub mod taylor_green;
 mod world;
 
 pub use builder::SceneBuilder;

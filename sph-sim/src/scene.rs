@@ -86,8 +86,13 @@ pub struct Scene {
     pub settle: Option<SettleConfig>,
 }
 
+/// The default support ratio (support radius in particle spacings) of a scene: the one at
+/// which the compressed lattice of a fluid at rest is stable with the default kernel
+/// (ARCHITECTURE.md, "Stability of the particle lattice at rest").
+pub const DEFAULT_SUPPORT_RATIO: Real = 2.0;
+
 fn default_support_ratio() -> Real {
-    2.0
+    DEFAULT_SUPPORT_RATIO
 }
 fn default_gravity() -> Vec3 {
     [0.0, -9.81, 0.0]

@@ -26,6 +26,10 @@ mod custom_viscosity;
 #[path = "../examples/custom_pressure.rs"]
 mod custom_pressure;
 
+#[allow(dead_code)]
+#[path = "../examples/taylor_green.rs"]
+mod taylor_green_study;
+
 /// The messages of an error and its causes, outermost first.
 fn chain(error: &(dyn Error + 'static)) -> Vec<String> {
     let mut out = vec![error.to_string()];
@@ -359,4 +363,52 @@ fn pipeline_edits_name_the_missing_stage() {
     ));
     assert!(sim.pipeline_mut().remove(Probe::NAME).is_ok());
     assert!(!sim.pipeline_mut().contains(Probe::NAME));
+}
+
+#[test]
+fn taylor_green_study_reads_its_options_and_reports_each_run() {
+    let args = |a: &[&str]| {
+        a.iter()
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+            .into_iter()
+    };
+    let study = taylor_green_study::parse(args(&[
+        "--re",
+        "10",
+        "--solver",
+        "dfsph",
+        "--kernel",
+        "cubic-spline",
+        "--support",
+        "2,2.5",
+        "--per-period",
+        "8",
+    ]))
+    .expect("valid options");
+    assert_eq!(study.supports, vec![2.0, 2.5]);
+    assert_eq!(study.per_period, vec![8]);
+    assert_eq!(study.kernel, sph_sim::KernelChoice::CubicSpline);
+    for (bad, names) in [
+        (&["--solver", "isph"][..], "--solver"),
+        (&["--support", "2,x"][..], "--support"),
+        (&["--per-period"][..], "needs a value"),
+        (&["--resolution", "20"][..], "unknown option"),
+    ] {
+        let message = taylor_green_study::parse(args(bad)).unwrap_err();
+        assert!(message.contains(names), "{bad:?}: {message}");
+    }
+    assert_eq!(
+        taylor_green_study::parse(args(&["--help"])).unwrap_err(),
+        ""
+    );
+    let mut out = Vec::new();
+    taylor_green_study::run(&study, &mut out).expect("writes");
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    assert!(lines[0].contains("Re = 10, DFSPH, cubic-spline"), "{text}");
+    for line in &lines[2..] {
+        assert!(line.trim_end().ends_with('%'), "{text}");
+    }
 }

@@ -1,0 +1,162 @@
+//! The Taylor-Green vortex as a study: the decay-rate error of docs/VALIDATION.md section 5
+//! for any kernel, support, Reynolds number, pressure solver and resolution, one line per run.
+//! The validation test (`sph-sim/tests/taylor_green.rs`) runs the same measurement
+//! (`sph_sim::taylor_green`) at the cases it asserts; this runs the others, such as the
+//! supports that docs/VALIDATION.md reports as not validated.
+//!
+//! ```text
+//! cargo run --release -p sph-sim --example taylor_green -- \
+//!     --re 10 --solver dfsph --support 2,2.5,3 --per-period 20,30,40
+//! ```
+//!
+//! Options (each takes one value; lists are comma-separated):
+//! - `--re R`: Reynolds number `U L / nu` (default 10);
+//! - `--solver S`: `dfsph` (default), `wcsph` or `wcsph-transport` (WCSPH with the transport
+//!   velocity, from packed particles);
+//! - `--kernel K`: `wendland-c2` (default) or `cubic-spline`;
+//! - `--support LIST`: support radii in particle spacings (default: the scene default, 2);
+//! - `--per-period LIST`: particles per period (default 20,30,40).
+//!
+//! A run that goes unstable prints its error and the study goes on with the next one.
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use sph_sim::scene::DEFAULT_SUPPORT_RATIO;
+use sph_sim::taylor_green::{TaylorGreenCell, VortexSolver};
+use sph_sim::{KernelChoice, Real};
+
+/// What to run: every support with every resolution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// Reynolds number.
+    pub reynolds: Real,
+    /// Pressure solver.
+    pub solver: VortexSolver,
+    /// Kernel.
+    pub kernel: KernelChoice,
+    /// Support radii, in particle spacings.
+    pub supports: Vec<Real>,
+    /// Particles per period.
+    pub per_period: Vec<usize>,
+}
+
+fn list<T: std::str::FromStr>(option: &str, value: &str) -> Result<Vec<T>, String> {
+    value
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse()
+                .map_err(|_| format!("{option}: cannot read {v:?} as a number"))
+        })
+        .collect()
+}
+
+/// Reads the options; `Err` holds the message, empty for `--help`.
+pub fn parse(mut args: impl Iterator<Item = String>) -> Result<Study, String> {
+    let mut study = Study {
+        reynolds: 10.0,
+        solver: VortexSolver::Dfsph,
+        kernel: KernelChoice::WendlandC2,
+        supports: vec![DEFAULT_SUPPORT_RATIO],
+        per_period: vec![20, 30, 40],
+    };
+    while let Some(option) = args.next() {
+        if option == "--help" || option == "-h" {
+            return Err(String::new());
+        }
+        let value = args
+            .next()
+            .ok_or_else(|| format!("{option}: needs a value"))?;
+        match option.as_str() {
+            "--re" => {
+                study.reynolds = value
+                    .parse()
+                    .map_err(|_| format!("--re: cannot read {value:?} as a number"))?
+            }
+            "--solver" => {
+                study.solver = match value.as_str() {
+                    "dfsph" => VortexSolver::Dfsph,
+                    "wcsph" => VortexSolver::Wcsph,
+                    "wcsph-transport" => VortexSolver::WcsphTransportVelocity,
+                    _ => {
+                        return Err(format!(
+                            "--solver: {value:?} is none of dfsph, wcsph, wcsph-transport"
+                        ));
+                    }
+                }
+            }
+            "--kernel" => {
+                study.kernel = match value.as_str() {
+                    "wendland-c2" => KernelChoice::WendlandC2,
+                    "cubic-spline" => KernelChoice::CubicSpline,
+                    _ => {
+                        return Err(format!(
+                            "--kernel: {value:?} is neither wendland-c2 nor cubic-spline"
+                        ));
+                    }
+                }
+            }
+            "--support" => study.supports = list("--support", &value)?,
+            "--per-period" => study.per_period = list("--per-period", &value)?,
+            _ => return Err(format!("unknown option {option}")),
+        }
+    }
+    Ok(study)
+}
+
+/// Runs the study, writing a header and one line per run to `out`.
+pub fn run(study: &Study, out: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "Taylor-Green vortex, Re = {}, {}, {}",
+        study.reynolds,
+        study.solver.label(),
+        study.kernel.name()
+    )?;
+    writeln!(
+        out,
+        "support  per period  decay rate (1/s)  exact (1/s)  error"
+    )?;
+    for &support in &study.supports {
+        for &n in &study.per_period {
+            let cell =
+                TaylorGreenCell::new(study.reynolds, n, study.solver).kernel(study.kernel, support);
+            match cell.measure() {
+                Ok(decay) => writeln!(
+                    out,
+                    "{support:7}  {n:10}  {:16.3}  {:11.3}  {:+.2}%",
+                    decay.rate,
+                    decay.exact,
+                    100.0 * decay.error()
+                )?,
+                Err(err) => writeln!(out, "{support:7}  {n:10}  failed: {err}")?,
+            }
+            out.flush()?;
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let study = match parse(std::env::args().skip(1)) {
+        Ok(study) => study,
+        Err(message) => {
+            if !message.is_empty() {
+                eprintln!("error: {message}");
+            }
+            eprintln!(
+                "usage: taylor_green [--re R] [--solver dfsph|wcsph|wcsph-transport] \
+                 [--kernel wendland-c2|cubic-spline] [--support LIST] [--per-period LIST]"
+            );
+            return ExitCode::from(if message.is_empty() { 0 } else { 2 });
+        }
+    };
+    match run(&study, &mut std::io::stdout().lock()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err}");
+            ExitCode::FAILURE
+        }
+    }
+}
