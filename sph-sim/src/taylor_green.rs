@@ -95,8 +95,6 @@ pub struct DecayMeasurement {
     pub exact: Real,
     /// Steps in the fit.
     pub samples: usize,
-    /// Fitted amplitude at the end of the run (m/s).
-    pub final_amplitude: Real,
 }
 
 impl DecayMeasurement {
@@ -253,7 +251,6 @@ impl TaylorGreenCell {
             rate: -num / den,
             exact,
             samples: samples.len(),
-            final_amplitude: Self::fitted_amplitude(sim.fluid()),
         })
     }
 }
