@@ -246,7 +246,12 @@ impl Simulation {
             step: self.world.clock.step,
             ..StepStats::default()
         };
-        if let Err(e) = self.pipeline.run(&mut self.world, &mut stats) {
+        // The stages run on a worker of the rayon pool (the caller's, when it is one), so that
+        // their parallel loops fork from inside the pool instead of each being handed to it
+        // from outside and waited for (ARCHITECTURE.md, `sph-neighbors`' `parallel`).
+        let (pipeline, world) = (&mut self.pipeline, &mut self.world);
+        let outcome = rayon::scope(|_| pipeline.run(world, &mut stats));
+        if let Err(e) = outcome {
             self.world.clock.step -= 1;
             return Err(e);
         }
