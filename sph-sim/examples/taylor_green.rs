@@ -17,7 +17,8 @@
 //! - `--support LIST`: support radii in particle spacings (default: the scene default, 2);
 //! - `--per-period LIST`: particles per period (default 20,30,40).
 //!
-//! A run that goes unstable prints its error and the study goes on with the next one.
+//! A run that goes unstable prints its error with its causes (the step fell below its minimum,
+//! a particle passed the speed bound), and the study goes on with the next one.
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -130,12 +131,25 @@ pub fn run(study: &Study, out: &mut impl Write) -> std::io::Result<()> {
                     decay.exact,
                     100.0 * decay.error()
                 )?,
-                Err(err) => writeln!(out, "{support:7}  {n:10}  failed: {err}")?,
+                Err(err) => writeln!(out, "{support:7}  {n:10}  failed: {}", with_causes(&err))?,
             }
             out.flush()?;
         }
     }
     Ok(())
+}
+
+/// An error's message followed by each of its causes (`source()`), on one line: a run that
+/// goes unstable says why (the step fell below its minimum, a particle passed the speed bound).
+pub fn with_causes(error: &dyn std::error::Error) -> String {
+    let mut line = error.to_string();
+    let mut cause = error.source();
+    while let Some(e) = cause {
+        line.push_str("; caused by: ");
+        line.push_str(&e.to_string());
+        cause = e.source();
+    }
+    line
 }
 
 fn main() -> ExitCode {

@@ -411,4 +411,25 @@ fn taylor_green_study_reads_its_options_and_reports_each_run() {
     for line in &lines[2..] {
         assert!(line.trim_end().ends_with('%'), "{text}");
     }
+    // A failed run's line carries the error's causes.
+    #[derive(Debug)]
+    struct Level(&'static str, Option<Box<Level>>);
+    impl std::fmt::Display for Level {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(self.0)
+        }
+    }
+    impl Error for Level {
+        fn source(&self) -> Option<&(dyn Error + 'static)> {
+            self.1.as_deref().map(|e| e as &(dyn Error + 'static))
+        }
+    }
+    let error = Level(
+        "solver failed at step 3",
+        Some(Box::new(Level("time step fell below the minimum", None))),
+    );
+    assert_eq!(
+        taylor_green_study::with_causes(&error),
+        "solver failed at step 3; caused by: time step fell below the minimum"
+    );
 }
