@@ -141,15 +141,11 @@ pub fn run(study: &Study, out: &mut impl Write) -> std::io::Result<()> {
 
 /// An error's message followed by each of its causes (`source()`), on one line: a run that
 /// goes unstable says why (the step fell below its minimum, a particle passed the speed bound).
-pub fn with_causes(error: &dyn std::error::Error) -> String {
-    let mut line = error.to_string();
-    let mut cause = error.source();
-    while let Some(e) = cause {
-        line.push_str("; caused by: ");
-        line.push_str(&e.to_string());
-        cause = e.source();
-    }
-    line
+pub fn with_causes(error: &(dyn std::error::Error + 'static)) -> String {
+    std::iter::successors(Some(error), |e| e.source())
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; caused by: ")
 }
 
 fn main() -> ExitCode {
