@@ -12,21 +12,21 @@
 //! cases not asserted here.
 //!
 //! Validated, with the support radius at 3 spacings: `Re = U L / nu = 10` for DFSPH and WCSPH
-//! from the particle lattice, and `Re = 100` for WCSPH with the transport velocity
+//! from the particle lattice, and `Re = 10`, 30 and 100 for WCSPH with the transport velocity
 //! (`pressure.transport_velocity`) from particles packed beforehand (below), at two or three
 //! resolutions each, with the observed order. Not validated, and stated in docs/VALIDATION.md
 //! and ARCHITECTURE.md ("Known limitations"): the default support of 2 spacings (+6.7% at 20
-//! per period at `Re = 10`), DFSPH at `Re = 100` (unstable), and `Re = 100` from the lattice.
-//! All come from the lattice deforming in the vortex's straining flow.
+//! per period at `Re = 10`), DFSPH at `Re = 30` and 100 (unstable), and `Re = 100` from the
+//! lattice. All come from the lattice deforming in the vortex's straining flow.
 //!
-//! The packed start of the `Re = 100` case is the scene's own settling phase (`settle` with a
-//! `damping_time` of 0, as a user's scene would ask for it): the lattice is jittered by up to
-//! 5% of a spacing each way and left to the transport shift alone, with the velocities set to
-//! zero after every step, for the time sound takes to cross 120 spacings (300 steps of
-//! `0.4 dx / c_s`), which spreads the particles evenly without a lattice's directions. From the
-//! lattice itself the vortex strains the lattice until its rows give way, a rearrangement that
-//! costs up to 28% of the amplitude within the first fifth of a decay time (+5.8%, +19% and
-//! +0.9% decay-rate error at 20, 30 and 40 per period).
+//! The packed start of the transport-velocity cases is the scene's own settling phase
+//! (`settle` with a `damping_time` of 0, as a user's scene would ask for it): the lattice is
+//! jittered by up to 5% of a spacing each way and left to the transport shift alone, with the
+//! velocities set to zero after every step, for the time sound takes to cross 120 spacings
+//! (300 steps of `0.4 dx / c_s`), which spreads the particles evenly without a lattice's
+//! directions. From the lattice itself the vortex strains the lattice until its rows give way,
+//! a rearrangement that costs up to 28% of the amplitude within the first fifth of a decay
+//! time at `Re = 100` (+5.8%, +19% and +0.9% decay-rate error at 20, 30 and 40 per period).
 
 use sph_sim::Real;
 use sph_sim::taylor_green::{TaylorGreenCell, VortexSolver};
@@ -77,6 +77,19 @@ fn taylor_green_re10_dfsph() {
 #[test]
 fn taylor_green_re10_wcsph() {
     check(10.0, VortexSolver::Wcsph, &[30, 40]);
+}
+
+#[test]
+fn taylor_green_re10_wcsph_transport_velocity() {
+    // -3.31% at 20 per period, outside the tolerance, so not asserted there.
+    check(10.0, VortexSolver::WcsphTransportVelocity, &[30, 40]);
+}
+
+#[test]
+fn taylor_green_re30_wcsph_transport_velocity() {
+    // At 40 per period -0.28%, within the tolerance but above the -0.08% at 30: both are
+    // a seventh of it or less, where the falling check says nothing, so it runs to 30.
+    check(30.0, VortexSolver::WcsphTransportVelocity, &[20, 30]);
 }
 
 #[test]
